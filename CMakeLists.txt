@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(qtrace VERSION 0.1.0 DESCRIPTION "Vulkan compute renderer for SDF CSG scenes; reference implementation of quadric tracing" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(QTRACE_BUILD_TESTS "Build the qtrace test suite" ${PROJECT_IS_TOP_LEVEL})
+
+# Debian 12 packages only (tools/install-deps.sh installs them).
+find_package(Threads REQUIRED)          # must precede glslang (KhronosGroup/glslang#3125)
+find_package(Vulkan REQUIRED)
+find_package(glslang CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(glfw3 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+# The OpenImageIO CMake config lists a non-existent opencv4 include folder; use pkg-config instead.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# Warnings for our own targets only.
+add_library(qtrace_warnings INTERFACE)
+target_compile_options(qtrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+add_subdirectory(glsl)       # qtrace_shaders: the GLSL library, embedded into the binary
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenegen/CMakeLists.txt)
+  add_subdirectory(scenegen) # qtrace_scenegen: scene files -> scene tree -> GLSL + CPU reference
+endif()
+add_subdirectory(engine)     # qtrace_engine: Vulkan compute, glslang, timestamps
+add_subdirectory(tools)      # qtrace executable: render, bench, view, emit-glsl
+
+if(QTRACE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

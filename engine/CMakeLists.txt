@@ -1,0 +1,15 @@
+add_library(qtrace_engine STATIC
+  context.cpp context.hpp
+  buffer.cpp buffer.hpp
+  image.cpp image.hpp
+  pipeline.cpp pipeline.hpp
+  timestamps.cpp timestamps.hpp
+  shader_compiler.cpp shader_compiler.hpp
+  error.hpp)
+target_include_directories(qtrace_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qtrace_engine
+  PUBLIC Vulkan::Vulkan qtrace::shaders
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits qtrace_warnings)
+# vulkan_raii.hpp is expensive to parse: precompile it once for the engine's sources.
+target_precompile_headers(qtrace_engine PRIVATE <vulkan/vulkan_raii.hpp>)
+add_library(qtrace::engine ALIAS qtrace_engine)

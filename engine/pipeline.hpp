@@ -1,0 +1,62 @@
+#pragma once
+// A compute pipeline built from SPIR-V, with its descriptor set layout, one descriptor set,
+// push constants and specialization constants.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+namespace qtrace::engine {
+
+class Context;
+class Buffer;
+class Image;
+
+struct Binding {
+  std::uint32_t binding;
+  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eCombinedImageSampler
+};
+
+struct SpecConstant {
+  std::uint32_t id;
+  std::uint32_t bits;  // the 4-byte value (use spec_float / spec_uint)
+};
+SpecConstant spec_float(std::uint32_t id, float value);
+SpecConstant spec_uint(std::uint32_t id, std::uint32_t value);
+
+struct PipelineDesc {
+  std::vector<Binding> bindings;
+  std::uint32_t push_constant_size = 0;
+  std::vector<SpecConstant> spec_constants;
+};
+
+class ComputePipeline {
+ public:
+  ComputePipeline(const Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc);
+
+  // Point a binding at a resource. Images are used in VK_IMAGE_LAYOUT_GENERAL.
+  void set_storage_image(std::uint32_t binding, const Image& image);
+  void set_sampled_image(std::uint32_t binding, const Image& image, vk::Sampler sampler);
+  void set_storage_buffer(std::uint32_t binding, const Buffer& buffer);
+
+  // Binds the pipeline and its set, pushes `push` (size must match), and dispatches.
+  void dispatch(vk::CommandBuffer cb, std::uint32_t groups_x, std::uint32_t groups_y, std::uint32_t groups_z,
+                std::span<const std::byte> push = {}) const;
+
+  // Host time of vkCreateComputePipelines (lavapipe JITs later, at the first dispatch).
+  double creation_ms() const { return creation_ms_; }
+
+ private:
+  const Context* ctx_;
+  PipelineDesc desc_;
+  vk::raii::ShaderModule module_{nullptr};
+  vk::raii::DescriptorSetLayout set_layout_{nullptr};
+  vk::raii::PipelineLayout layout_{nullptr};
+  vk::raii::Pipeline pipeline_{nullptr};
+  vk::raii::DescriptorPool pool_{nullptr};
+  vk::raii::DescriptorSet set_{nullptr};
+  double creation_ms_ = 0;
+};
+
+}  // namespace qtrace::engine

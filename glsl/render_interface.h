@@ -1,0 +1,43 @@
+// The host/device contract of the render pass, written once and included by C++ and GLSL.
+// C++ includes it inside namespace qtrace::gpu with the GLSL vector types mapped to plain
+// structs (engine/gpu_types.hpp); GLSL includes it directly. Keep every member 16-byte aligned
+// (vec4/uvec4 only) so that std430 push-constant layout and the C++ layout agree.
+#ifndef QTRACE_RENDER_INTERFACE_H
+#define QTRACE_RENDER_INTERFACE_H
+
+// Per-pixel termination status, stored in the AOV image's w channel.
+#define QT_STATUS_MISS 0u
+#define QT_STATUS_HIT 1u
+#define QT_STATUS_UNCONVERGED 2u
+
+// Descriptor bindings of the render pass (set 0).
+#define QT_BINDING_COLOR 0   // rgba8 storage image: shaded colour
+#define QT_BINDING_AOV 1     // rgba32f storage image: x depth (+inf on miss), y iterations, z SDF evaluations, w status
+#define QT_BINDING_NORMAL 2  // rgba32f storage image: xyz unit normal at the hit (0 on miss), w unused (0)
+#define QT_BINDING_FIELD 3   // reserved for the quadric field (sampler3D / storage image)
+
+// Work-group size of the render pass.
+#define QT_RENDER_GROUP_X 8
+#define QT_RENDER_GROUP_Y 8
+
+// Push constants of the render pass.
+struct RenderParams {
+    vec4 eye;      // xyz: camera position; w: tan(fov_y / 2)
+    vec4 right;    // xyz: r = normalize(cross(f, up)); w: aspect W / H
+    vec4 up;       // xyz: u = cross(r, f); w: pixel radius = tan(fov_y / 2) / H (cone tolerance per unit t)
+    vec4 forward;  // xyz: f = normalize(target - eye); w: unused
+    vec4 bounds_lo;  // xyz: scene AABB minimum (already padded); w: scene size (AABB diagonal)
+    vec4 bounds_hi;  // xyz: scene AABB maximum (already padded); w: far limit t_max along any ray
+    uvec4 image;   // x: width, y: height, z: tile origin x, w: tile origin y
+    uvec4 control; // x: max iterations; y: flags (QT_FLAG_*); z, w: unused
+    // (8 x 16 bytes = 128, the guaranteed minimum of maxPushConstantsSize)
+};
+
+// control.y flags
+#define QT_FLAG_SHADE 1u      // write the shaded colour image
+
+// Tracer constants, as specialization constants (constant_id).
+#define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)
+#define QT_SPEC_ENHANCED_OMEGA 1   // float, default 0.95 (enhanced sphere tracing, Balint & Valasek 2018)
+
+#endif

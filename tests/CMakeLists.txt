@@ -1,0 +1,27 @@
+# One test executable per area, registered with CTest through gtest_discover_tests.
+# Every test runs on lavapipe with the Khronos validation layer on (QTRACE_VALIDATION=1); a
+# validation message fails the test (tests/support/gpu_fixture.hpp).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(QTRACE_TEST_ENV
+  "QTRACE_VALIDATION=1"
+  "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_cache"
+  "QTRACE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "QTRACE_BINARY=$<TARGET_FILE:qtrace>")
+
+# qtrace_add_test(NAME src...) : a GoogleTest executable linked with the test support library.
+function(qtrace_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE qtrace_test_support GTest::gtest_main qtrace_warnings)
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "${QTRACE_TEST_ENV}" TIMEOUT 300)
+endfunction()
+
+add_subdirectory(support)
+foreach(area IN ITEMS engine scenegen tracers tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -1,0 +1,79 @@
+#include "cli_common.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace qtrace::cli {
+namespace {
+
+double parse_number(const std::string& text, const std::string& option) {
+  double v = 0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v))
+    throw UsageError(option + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+}  // namespace
+
+Size2 parse_size(const std::string& text, const std::string& option) {
+  auto x = text.find('x');
+  if (x == std::string::npos) throw UsageError(option + ": expected WIDTHxHEIGHT, got '" + text + "'");
+  auto parse_int = [&](const std::string& s) {
+    int v = 0;
+    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
+      throw UsageError(option + ": expected WIDTHxHEIGHT, got '" + text + "'");
+    return v;
+  };
+  Size2 size{parse_int(text.substr(0, x)), parse_int(text.substr(x + 1))};
+  if (size.width < 1 || size.height < 1 || size.width > 16384 || size.height > 16384)
+    throw UsageError(option + ": width and height must be in 1..16384, got '" + text + "'");
+  return size;
+}
+
+std::array<double, 3> parse_vec3(const std::string& text, const std::string& option) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) parts.push_back(part);
+  if (parts.size() != 3) throw UsageError(option + ": expected x,y,z, got '" + text + "'");
+  return {parse_number(parts[0], option), parse_number(parts[1], option), parse_number(parts[2], option)};
+}
+
+void add_engine_options(CLI::App& cmd, EngineOptions& opts) {
+  cmd.add_option("--device", opts.device, "Vulkan device index (see `qtrace devices`); default: QTRACE_DEVICE or the best GPU, else lavapipe")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_flag("--validation", opts.validation, "enable VK_LAYER_KHRONOS_validation (also QTRACE_VALIDATION=1)");
+}
+
+std::unique_ptr<engine::Context> make_context(const EngineOptions& opts) {
+  engine::ContextOptions o;
+  o.validation = opts.validation;
+  if (opts.device >= 0) o.device_index = opts.device;
+  return std::make_unique<engine::Context>(o);
+}
+
+std::string device_line(const engine::Context& ctx) {
+  const auto& i = ctx.info();
+  return i.name + " / " + i.driver + ", Vulkan " + i.api_version;
+}
+
+}  // namespace qtrace::cli
+
+namespace qtrace::cli {
+int finish(const engine::Context& ctx, int code) {
+  if (ctx.validation_enabled()) {
+    auto messages = ctx.validation_messages();
+    if (!messages.empty()) {
+      std::fprintf(stderr, "qtrace: %zu Vulkan validation message(s); failing\n", messages.size());
+      return code == kExitOk ? kExitFailure : code;
+    }
+  }
+  return code;
+}
+}  // namespace qtrace::cli

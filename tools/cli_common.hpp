@@ -1,0 +1,47 @@
+#pragma once
+// Helpers shared by the qtrace subcommands: option parsing, engine set-up, exit codes.
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "context.hpp"
+
+namespace qtrace::cli {
+
+// A bad command line or option value. Exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;  // an internal or Vulkan failure
+constexpr int kExitUsage = 2;    // bad input: options, scene files, outputs, no device, shader errors
+
+struct Size2 { int width = 0, height = 0; };
+// "640x480" -> {640, 480}; both in [1, 16384].
+Size2 parse_size(const std::string& text, const std::string& option);
+// "1,2.5,-3" -> {1, 2.5, -3}; finite numbers only.
+std::array<double, 3> parse_vec3(const std::string& text, const std::string& option);
+
+// Options every GPU subcommand takes.
+struct EngineOptions {
+  int device = -1;          // --device N; -1 = QTRACE_DEVICE or automatic
+  bool validation = false;  // --validation
+};
+void add_engine_options(CLI::App& cmd, EngineOptions& opts);
+std::unique_ptr<engine::Context> make_context(const EngineOptions& opts);
+
+// "llvmpipe (LLVM 15.0.6, 256 bits) / llvmpipe: Mesa 22.3.6 (LLVM 15.0.6), Vulkan 1.3.230"
+std::string device_line(const engine::Context& ctx);
+
+}  // namespace qtrace::cli
+
+namespace qtrace::cli {
+// With validation on, any validation message turns success into failure (exit 1), so scripted
+// runs and CLI tests cannot pass over a validation error.
+int finish(const engine::Context& ctx, int code = kExitOk);
+}  // namespace qtrace::cli

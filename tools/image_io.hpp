@@ -1,0 +1,27 @@
+#pragma once
+// Image files through OpenImageIO: 8-bit PNG for pictures, 32-bit float EXR with named channels
+// for data (depth, normals, AOVs). Both are written atomically (output_file.hpp).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "output_file.hpp"
+
+namespace qtrace::io {
+
+// Interleaved 8-bit RGBA, row 0 at the top.
+void write_png_rgba8(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgba);
+
+// Interleaved float channels named `channels` (e.g. {"Z"} or {"R","G","B"}), row 0 at the top.
+void write_exr(const std::filesystem::path& path, int width, int height, const std::vector<std::string>& channels,
+               const std::vector<float>& data);
+
+struct FloatImage {
+  int width = 0, height = 0;
+  std::vector<std::string> channels;
+  std::vector<float> data;  // interleaved
+};
+FloatImage read_float_image(const std::filesystem::path& path);
+
+}  // namespace qtrace::io
