@@ -4,11 +4,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(QTRACE_TEST_ENV
-  "QTRACE_VALIDATION=1"
-  "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_cache"
-  "QTRACE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "QTRACE_BINARY=$<TARGET_FILE:qtrace>")
+# Paths reach the tests as compile definitions (tests/support); the environment carries only the
+# validation switch, which also reaches the qtrace processes the CLI tests start.
+set(QTRACE_TEST_ENV "QTRACE_VALIDATION=1")
 
 # qtrace_add_test(NAME src...) : a GoogleTest executable linked with the test support library.
 function(qtrace_add_test name)

@@ -1,0 +1,2 @@
+qtrace_add_test(test_cli cli_test.cpp)
+add_dependencies(test_cli qtrace)
