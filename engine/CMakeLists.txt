@@ -4,6 +4,7 @@ add_library(qtrace_engine STATIC
   image.cpp image.hpp
   pipeline.cpp pipeline.hpp
   timestamps.cpp timestamps.hpp
+  renderer.cpp renderer.hpp
   shader_compiler.cpp shader_compiler.hpp
   error.hpp)
 target_include_directories(qtrace_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

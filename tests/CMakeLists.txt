@@ -18,7 +18,7 @@ function(qtrace_add_test name)
 endfunction()
 
 add_subdirectory(support)
-foreach(area IN ITEMS engine scenegen tracers tools)
+foreach(area IN ITEMS engine scenegen tracers render tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,15 +1,16 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
 # Image and file output (OpenImageIO), shared by the CLI and the tests.
-add_library(qtrace_io STATIC image_io.cpp image_io.hpp output_file.cpp output_file.hpp)
+add_library(qtrace_io STATIC image_io.cpp image_io.hpp output_file.cpp output_file.hpp heatmap.cpp heatmap.hpp)
 target_include_directories(qtrace_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qtrace_io PUBLIC PkgConfig::OIIO PRIVATE qtrace_warnings)
 add_library(qtrace::io ALIAS qtrace_io)
 
 add_executable(qtrace
   main.cpp commands.hpp cli_common.cpp cli_common.hpp
-  cmd_devices.cpp cmd_smoke.cpp)
+  cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp
+  render_stats.cpp render_stats.hpp)
 target_include_directories(qtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(qtrace PRIVATE qtrace::engine qtrace::io CLI11::CLI11 fmt::fmt glm::glm qtrace_warnings)
+target_link_libraries(qtrace PRIVATE qtrace::engine qtrace::scenegen qtrace::io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt glm::glm qtrace_warnings)
 target_precompile_headers(qtrace PRIVATE <vulkan/vulkan_raii.hpp>)
 install(TARGETS qtrace RUNTIME DESTINATION bin)

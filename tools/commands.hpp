@@ -11,5 +11,7 @@ using Run = std::function<int()>;
 
 void add_devices_command(CLI::App& app, Run& run);
 void add_smoke_command(CLI::App& app, Run& run);
+void add_render_command(CLI::App& app, Run& run);
+void add_emit_glsl_command(CLI::App& app, Run& run);
 
 }  // namespace qtrace::cli

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "error.hpp"
 #include "output_file.hpp"
+#include "scene.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cli::Run run;
   cli::add_devices_command(app, run);
+  cli::add_render_command(app, run);
+  cli::add_emit_glsl_command(app, run);
   cli::add_smoke_command(app, run);
 
   try {
@@ -39,6 +42,9 @@ int main(int argc, char** argv) {
   try {
     return run ? run() : cli::kExitUsage;
   } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "qtrace: %s\n", e.what());
+    return cli::kExitUsage;
+  } catch (const scene::InputError& e) {
     std::fprintf(stderr, "qtrace: %s\n", e.what());
     return cli::kExitUsage;
   } catch (const io::OutputError& e) {

@@ -1,0 +1,175 @@
+#version 460
+// The render pass: one invocation per pixel of one tile; traces the camera ray with the tracer chosen
+// at compile time and writes the AOV, normal and (optionally) shaded colour images.
+//
+// Compile-time choices (defines the host passes; exactly one QT_TRACER_*):
+//   QT_TRACER_SPHERE     tracers/sphere.glsl     trace_sphere     (Hart 1996)
+//   QT_TRACER_RELAXED    tracers/relaxed.glsl    trace_relaxed    (Keinert et al. 2014, omega spec const)
+//   QT_TRACER_ENHANCED   tracers/enhanced.glsl   trace_enhanced   (Balint & Valasek 2018, omega spec const)
+//   QT_TRACER_REFERENCE  tracers/reference.glsl  trace_reference  (ground truth)
+//   QTRACE_FLOAT64       optional: the reference runs in float64 (needs shaderFloat64 and the scene's
+//                        `double sdf(dvec3)`); ignored by the other tracers.
+// Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95).
+// Inputs: RenderParams push constants and the scene, `scene_api.glsl` (float sdf(vec3),
+// vec3 sdf_color(vec3), double sdf(dvec3) under QTRACE_FLOAT64). Contract: render_interface.h.
+// Tracer conventions (tolerance, status, iteration and evaluation counts): tracers/common.glsl and
+// docs/tracers.md.
+#extension GL_GOOGLE_include_directive : require
+
+#include "render_interface.h"
+#include "scene_api.glsl"
+#include "tracers/common.glsl"
+
+#if defined(QT_TRACER_SPHERE)
+#include "tracers/sphere.glsl"
+#define QT_TRACE trace_sphere
+#elif defined(QT_TRACER_RELAXED)
+#include "tracers/relaxed.glsl"
+#define QT_TRACE trace_relaxed
+#elif defined(QT_TRACER_ENHANCED)
+#include "tracers/enhanced.glsl"
+#define QT_TRACE trace_enhanced
+#elif defined(QT_TRACER_REFERENCE)
+#include "tracers/reference.glsl"
+#define QT_TRACE trace_reference
+#else
+#error "render.comp: define one of QT_TRACER_SPHERE, QT_TRACER_RELAXED, QT_TRACER_ENHANCED, QT_TRACER_REFERENCE"
+#endif
+
+#if (defined(QT_TRACER_SPHERE) && \
+     (defined(QT_TRACER_RELAXED) || defined(QT_TRACER_ENHANCED) || defined(QT_TRACER_REFERENCE))) || \
+    (defined(QT_TRACER_RELAXED) && (defined(QT_TRACER_ENHANCED) || defined(QT_TRACER_REFERENCE))) || \
+    (defined(QT_TRACER_ENHANCED) && defined(QT_TRACER_REFERENCE))
+#error "render.comp: define exactly one QT_TRACER_*"
+#endif
+
+layout(local_size_x = QT_RENDER_GROUP_X, local_size_y = QT_RENDER_GROUP_Y, local_size_z = 1) in;
+
+layout(push_constant, std430) uniform RenderPush {
+    RenderParams params;
+};
+
+layout(set = 0, binding = QT_BINDING_COLOR, rgba8) uniform writeonly image2D color_image;
+layout(set = 0, binding = QT_BINDING_AOV, rgba32f) uniform writeonly image2D aov_image;
+layout(set = 0, binding = QT_BINDING_NORMAL, rgba32f) uniform writeonly image2D normal_image;
+
+#define QT_INF uintBitsToFloat(0x7f800000u)  // +inf
+
+// Normals: central differences with h = max(QT_NORMAL_H_CONE * t * pixel_radius,
+// QT_NORMAL_H_FLOOR_REL * scene_size): about the pixel footprint at the hit, so that float32 noise
+// (h >> ULP(p)) and sub-pixel detail do not show.
+#define QT_NORMAL_H_CONE 1.0
+#define QT_NORMAL_H_FLOOR_REL 1.0e-5
+
+// Shading: a key light fixed relative to the camera (above, left of and behind the eye; `to_light`
+// below), Lambert diffuse plus a constant ambient term, in linear space; the scene colours are
+// sRGB-encoded and the rgba8 image holds sRGB-encoded values.
+#define QT_KEY_RIGHT (-0.45)
+#define QT_KEY_UP 0.65
+#define QT_KEY_BACK 0.61
+#define QT_AMBIENT 0.18
+#define QT_DIFFUSE 0.82
+const vec3 QT_SKY_TOP = vec3(0.32, 0.45, 0.62);     // background at the top (sRGB)
+const vec3 QT_SKY_BOTTOM = vec3(0.80, 0.83, 0.86);  // background at the bottom (sRGB)
+
+// Ray vs the scene's bounding box (slab test). Returns false if the ray misses the box or the box lies
+// behind the origin; a direction component of (almost) zero is a slab the ray is either always in or
+// never in, decided by the origin, so no 0 * inf = NaN arises.
+bool clip_to_box(vec3 o, vec3 d, vec3 lo, vec3 hi, out float t_enter, out float t_exit) {
+    t_enter = -QT_INF;
+    t_exit = QT_INF;
+    for (int a = 0; a < 3; ++a) {
+        if (abs(d[a]) < 1.0e-20) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return false;
+            continue;
+        }
+        float inv = 1.0 / d[a];
+        float t0 = (lo[a] - o[a]) * inv;
+        float t1 = (hi[a] - o[a]) * inv;
+        t_enter = max(t_enter, min(t0, t1));
+        t_exit = min(t_exit, max(t0, t1));
+    }
+    return t_enter <= t_exit && t_exit >= 0.0;
+}
+
+vec3 srgb_to_linear(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
+}
+
+vec3 linear_to_srgb(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
+}
+
+// Unit normal from the central-difference gradient of sdf (6 evaluations, not counted in the AOV).
+vec3 surface_normal(vec3 p, float h, vec3 view_dir) {
+    vec3 g = vec3(sdf(p + vec3(h, 0.0, 0.0)) - sdf(p - vec3(h, 0.0, 0.0)),
+                  sdf(p + vec3(0.0, h, 0.0)) - sdf(p - vec3(0.0, h, 0.0)),
+                  sdf(p + vec3(0.0, 0.0, h)) - sdf(p - vec3(0.0, 0.0, h)));
+    float len = length(g);
+    // A flat (or non-finite) difference has no direction: face the viewer.
+    if (!(len > 0.0) || isinf(len)) return -view_dir;
+    return g / len;
+}
+
+void main() {
+    uvec2 pixel = params.image.zw + gl_GlobalInvocationID.xy;
+    if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
+    ivec2 texel = ivec2(pixel);
+
+    // Camera ray (the exact formula of issue 4; y = 0 is the top row).
+    float width = float(params.image.x);
+    float height = float(params.image.y);
+    float tan_half_fov = params.eye.w;
+    float aspect = params.right.w;
+    float sx = (2.0 * (float(pixel.x) + 0.5) / width - 1.0) * tan_half_fov * aspect;
+    float sy = (1.0 - 2.0 * (float(pixel.y) + 0.5) / height) * tan_half_fov;
+    Ray ray;
+    ray.o = params.eye.xyz;
+    ray.d = normalize(params.forward.xyz + sx * params.right.xyz + sy * params.up.xyz);
+
+    float pixel_radius = params.up.w;
+    float scene_size = params.bounds_lo.w;
+
+    // The marched segment: the ray inside the scene's box, from the eye on, up to the far limit.
+    TraceResult result = qt_result(QT_INF, 0u, 0u, QT_STATUS_MISS);
+    float t_enter, t_exit;
+    if (clip_to_box(ray.o, ray.d, params.bounds_lo.xyz, params.bounds_hi.xyz, t_enter, t_exit)) {
+        TraceParams tp;
+        tp.t_min = max(t_enter, 0.0);
+        tp.t_max = min(t_exit, params.bounds_hi.w);
+        tp.pixel_radius = pixel_radius;
+        tp.max_iterations = params.control.x;
+        tp.scene_size = scene_size;
+        if (tp.t_min <= tp.t_max) result = QT_TRACE(ray, tp);
+    }
+
+    bool on_surface = result.status != QT_STATUS_MISS;  // HIT or UNCONVERGED: shaded where it stopped
+    float depth = on_surface ? result.t : QT_INF;
+    imageStore(aov_image, texel,
+               vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
+
+    vec3 normal = vec3(0.0);
+    vec3 p = ray.o + result.t * ray.d;
+    if (on_surface) {
+        float h = max(QT_NORMAL_H_CONE * result.t * pixel_radius, QT_NORMAL_H_FLOOR_REL * scene_size);
+        normal = surface_normal(p, h, ray.d);
+    }
+    imageStore(normal_image, texel, vec4(normal, 0.0));
+
+    if ((params.control.y & QT_FLAG_SHADE) != 0u) {
+        vec3 color;
+        if (on_surface) {
+            vec3 to_light = normalize(QT_KEY_RIGHT * params.right.xyz + QT_KEY_UP * params.up.xyz -
+                                      QT_KEY_BACK * params.forward.xyz);
+            vec3 albedo = srgb_to_linear(sdf_color(p));
+            float diffuse = max(dot(normal, to_light), 0.0);
+            color = linear_to_srgb(albedo * (QT_AMBIENT + QT_DIFFUSE * diffuse));
+        } else {
+            float up_amount = clamp(0.5 + 0.5 * dot(ray.d, params.up.xyz), 0.0, 1.0);
+            color = mix(QT_SKY_BOTTOM, QT_SKY_TOP, up_amount);
+        }
+        imageStore(color_image, texel, vec4(color, 1.0));
+    }
+}

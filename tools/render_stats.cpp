@@ -1,0 +1,72 @@
+#include "render_stats.hpp"
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+namespace qtrace::cli {
+
+RayCounts count_rays(const engine::RenderImages& images) {
+  RayCounts c;
+  const std::size_t n = std::size_t(images.width) * images.height;
+  double iterations = 0, evaluations = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* px = &images.aov[i * 4];
+    const auto status = static_cast<std::uint32_t>(px[3]);
+    c.hits += status == engine::kStatusHit;
+    c.misses += status == engine::kStatusMiss;
+    c.unconverged += status == engine::kStatusUnconverged;
+    iterations += px[1];
+    evaluations += px[2];
+    c.max_iterations = std::max(c.max_iterations, double(px[1]));
+    c.max_evaluations = std::max(c.max_evaluations, double(px[2]));
+  }
+  c.rays = n;
+  c.mean_iterations = n ? iterations / n : 0;
+  c.mean_evaluations = n ? evaluations / n : 0;
+  return c;
+}
+
+std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s, const engine::RenderResult& r,
+                       const RayCounts& c) {
+  using nlohmann::json;
+  const auto& cam = s.camera;
+  json j = {
+      {"qtrace_stats", 1},
+      {"method", std::string(engine::method_name(s.method))},
+      {"scene", {{"file", ctx.scene_file}, {"name", ctx.scene_name}, {"primitives", ctx.primitives}}},
+      {"device", {{"name", ctx.device}, {"driver", ctx.driver}, {"vulkan", ctx.api_version}}},
+      {"image", {{"width", s.width}, {"height", s.height}, {"tile", s.tile}}},
+      {"camera", {{"eye", cam.eye}, {"target", cam.target}, {"up", cam.up}, {"fov_y", cam.fov_y_deg}}},
+      {"iteration_limit", s.max_iterations},
+      {"precision", r.float64 ? "float64" : "float32"},
+      {"pixel_radius", r.pixel_radius},
+      {"parameters", {{"relax_omega", s.relax_omega}, {"enhanced_omega", s.enhanced_omega}}},
+      {"gpu_ms",
+       {{"median", r.timing.median_ms},
+        {"min", r.timing.min_ms},
+        {"max", r.timing.max_ms},
+        {"runs", r.timing.frame_ms},
+        {"repeat", r.timing.frame_ms.size()},
+        {"warmup", r.timing.first_dispatch_ms}}},
+      {"compile_ms",
+       {{"scene_glsl", ctx.scene_glsl_ms},
+        {"scene_glsl_bytes", ctx.scene_glsl_bytes},
+        {"glslang", r.timing.glslang_ms},
+        {"glslang_cached", r.timing.glslang_cached},
+        {"spirv_words", r.timing.spirv_words},
+        {"pipeline", r.timing.pipeline_ms}}},
+      {"rays",
+       {{"total", c.rays},
+        {"hits", c.hits},
+        {"misses", c.misses},
+        {"unconverged", c.unconverged},
+        {"mean_iterations", c.mean_iterations},
+        {"max_iterations", c.max_iterations},
+        {"mean_sdf_evaluations", c.mean_evaluations},
+        {"max_sdf_evaluations", c.max_evaluations}}},
+  };
+  return j.dump(2) + "\n";
+}
+
+}  // namespace qtrace::cli

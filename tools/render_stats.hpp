@@ -1,0 +1,31 @@
+#pragma once
+// Per-render statistics, computed from the AOV image (so the counts are exactly the sums over it),
+// and their JSON form (the --stats file).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer.hpp"
+
+namespace qtrace::cli {
+
+struct RayCounts {
+  std::uint64_t rays = 0, hits = 0, misses = 0, unconverged = 0;
+  double mean_iterations = 0, max_iterations = 0;
+  double mean_evaluations = 0, max_evaluations = 0;
+};
+
+// Over every pixel of the image (rays that miss the bounding box count with 0 iterations).
+RayCounts count_rays(const engine::RenderImages& images);
+
+struct StatsContext {
+  std::string scene_file, scene_name, device, driver, api_version;
+  double scene_glsl_ms = 0;   // scene GLSL generation
+  std::size_t scene_glsl_bytes = 0;
+  int primitives = 0;
+};
+
+std::string stats_json(const StatsContext& context, const engine::RenderSettings& settings,
+                       const engine::RenderResult& result, const RayCounts& counts);
+
+}  // namespace qtrace::cli
