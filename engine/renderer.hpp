@@ -65,8 +65,8 @@ struct RenderTiming {
   bool glslang_cached = false;
   std::size_t spirv_words = 0;
   double pipeline_ms = 0;            // vkCreateComputePipelines
-  double first_dispatch_ms = 0;      // GPU time of the warm-up frame (includes lavapipe's JIT)
-  std::vector<double> frame_ms;      // GPU time of each timed frame (sum over its tiles)
+  double first_dispatch_ms = 0;      // GPU time of the warm-up frame: trace + normals + shading (+ lavapipe's JIT)
+  std::vector<double> frame_ms;      // GPU time of each timed frame, tracing only (sum over its tiles)
   double median_ms = 0, min_ms = 0, max_ms = 0;
 };
 

@@ -150,6 +150,8 @@ void main() {
     imageStore(aov_image, texel,
                vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
 
+    // Normals and shading only when asked for: timed frames trace and write the AOV image alone.
+    if ((params.control.y & (QT_FLAG_NORMALS | QT_FLAG_SHADE)) == 0u) return;
     vec3 normal = vec3(0.0);
     vec3 p = ray.o + result.t * ray.d;
     if (on_surface) {

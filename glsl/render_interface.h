@@ -34,7 +34,9 @@ struct RenderParams {
 };
 
 // control.y flags
-#define QT_FLAG_SHADE 1u      // write the shaded colour image
+#define QT_FLAG_SHADE 1u      // write the shaded colour image (implies normals)
+#define QT_FLAG_NORMALS 2u    // write the normal image
+// With neither flag the pass traces only and writes the AOV image: that is what timed frames run.
 
 // Tracer constants, as specialization constants (constant_id).
 #define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)

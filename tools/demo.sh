@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Renders the demo: install, build, run. Outputs go to out/.
+# The demo: install, build, render scenes/demo.json with every method, print the timing table.
+# Outputs (colour, heatmap, depth, stats per method) go to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
 mkdir -p out
-build/tools/qtrace smoke -o out/smoke.png --exr out/smoke.exr --size 512x512
+build/tools/qtrace render scenes/demo.json --method all --size 640x480 --iterations 64 --repeat 5 \
+  -o out/demo.png --heatmap out/demo-heat.png --depth out/demo-depth.exr --stats out/demo.json "$@"
+echo "outputs in out/ (demo-<method>.png, demo-heat-<method>.png, demo-depth-<method>.exr, demo-<method>.json)"

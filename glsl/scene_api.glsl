@@ -1,0 +1,48 @@
+// scene_api.glsl: the scene interface of every qtrace shader. Include this, never scene.glsl.
+//
+// After `#include "scene_api.glsl"` a shader has
+//     float sdf(vec3 p)         the scene's signed distance bound (1-Lipschitz; exact where every
+//                               node on the way is exact, see docs/scene-format.md)
+//     vec3  sdf_color(vec3 p)   the colour of the closest part (rule: docs/scene-format.md)
+// and, only when QTRACE_FLOAT64 is defined before the include (the device needs shaderFloat64),
+//     double sdf(dvec3 p)       the same tree in double precision, with double literals.
+//
+// "scene.glsl" is generated per scene by scenegen (glsl_emitter.hpp) and supplied to the compiler
+// as a virtual file. It is written once with the precision macros below and included once per
+// precision; the glsl/sdf/ library files it includes are written the same way. Literals are
+// written R(<x>lf): a double constant, converted to real at compile time (so the float pass holds
+// no double at all). The macros are removed again at the end, so that shaders may use the names.
+#ifndef QTRACE_SCENE_API_GLSL
+#define QTRACE_SCENE_API_GLSL
+
+#define real float
+#define rvec2 vec2
+#define rvec3 vec3
+#define rmat3 mat3
+#define R(x) real(x)
+#define QT_SCENE_COLOR 1
+#include "scene.glsl"
+#undef QT_SCENE_COLOR
+#undef R
+#undef rmat3
+#undef rvec3
+#undef rvec2
+#undef real
+
+#ifdef QTRACE_FLOAT64
+#define real double
+#define rvec2 dvec2
+#define rvec3 dvec3
+#define rmat3 dmat3
+#define R(x) real(x)
+#define QT_SCENE_COLOR 0
+#include "scene.glsl"
+#undef QT_SCENE_COLOR
+#undef R
+#undef rmat3
+#undef rvec3
+#undef rvec2
+#undef real
+#endif
+
+#endif

@@ -1,0 +1,16 @@
+# qtrace_scenegen: scene files (JSON, OpenSCAD .csg/.scad) -> scene tree -> generated GLSL and the
+# CPU reference SDF. No Vulkan: tools and tests that only read scenes link this alone.
+add_library(qtrace_scenegen STATIC
+  node_kinds.def
+  scene.cpp scene.hpp
+  scene_build.cpp scene_build.hpp
+  json_reader.cpp json_reader.hpp
+  scene_json.cpp
+  scene_csg.cpp
+  number_format.cpp number_format.hpp
+  glsl_emitter.cpp glsl_emitter.hpp
+  cpu_reference.cpp cpu_reference.hpp)
+# Consumers include "scenegen/scene.hpp" (preferred) or "scene.hpp".
+target_include_directories(qtrace_scenegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(qtrace_scenegen PUBLIC glm::glm fmt::fmt PRIVATE qtrace_warnings)
+add_library(qtrace::scenegen ALIAS qtrace_scenegen)

@@ -1,0 +1,148 @@
+// `qtrace render` as a user runs it: the --stats counts equal the sums over the --aov image, the
+// outputs have the documented channels, and bad options or inputs give exit code 2, one clear
+// message and no output file.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "image_io.hpp"
+#include "run_cli.hpp"
+
+namespace qtrace {
+namespace {
+namespace fs = std::filesystem;
+using test::run_qtrace;
+
+const std::string kScenes = std::string(QTRACE_TEST_SOURCE_DIR) + "/scenes";
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+int channel(const io::FloatImage& img, const std::string& name) {
+  for (std::size_t i = 0; i < img.channels.size(); ++i)
+    if (img.channels[i] == name) return int(i);
+  ADD_FAILURE() << "no channel " << name;
+  return 0;
+}
+
+TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
+  const auto dir = test::temp_dir("render-stats");
+  for (const char* method : {"sphere", "relaxed", "enhanced", "reference"}) {
+    SCOPED_TRACE(method);
+    auto r = run_qtrace({"render", kScenes + "/demo.json", "--method", method, "--size", "64x48", "--iterations", "24",
+                         "--repeat", "2", "--stats", dir + "/s.json", "--aov", dir + "/a.exr", "--depth", dir + "/d.exr",
+                         "--normal", dir + "/n.exr", "-o", dir + "/c.png", "--heatmap", dir + "/h.png"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, std::string(method) + ": ")) << r.output;
+    std::ifstream in(dir + "/s.json");
+    auto stats = nlohmann::json::parse(in);
+    auto aov = io::read_float_image(dir + "/a.exr");
+    ASSERT_EQ(aov.width, 64);
+    ASSERT_EQ(aov.height, 48);
+    const int ci = channel(aov, "iterations"), ce = channel(aov, "evaluations"), cs = channel(aov, "status");
+    const std::size_t nc = aov.channels.size();
+    double it = 0, ev = 0, max_it = 0;
+    std::uint64_t counts[3] = {};
+    for (std::size_t i = 0; i < 64 * 48; ++i) {
+      it += aov.data[i * nc + ci];
+      ev += aov.data[i * nc + ce];
+      max_it = std::max(max_it, double(aov.data[i * nc + ci]));
+      counts[int(aov.data[i * nc + cs])]++;
+    }
+    const auto& rays = stats["rays"];
+    EXPECT_EQ(rays["total"].get<std::uint64_t>(), 64u * 48u);
+    EXPECT_EQ(rays["misses"].get<std::uint64_t>(), counts[0]);
+    EXPECT_EQ(rays["hits"].get<std::uint64_t>(), counts[1]);
+    EXPECT_EQ(rays["unconverged"].get<std::uint64_t>(), counts[2]);
+    EXPECT_DOUBLE_EQ(rays["mean_iterations"].get<double>(), it / (64 * 48));
+    EXPECT_DOUBLE_EQ(rays["mean_sdf_evaluations"].get<double>(), ev / (64 * 48));
+    EXPECT_DOUBLE_EQ(rays["max_iterations"].get<double>(), max_it);
+    EXPECT_EQ(stats["method"], method);
+    EXPECT_EQ(stats["iteration_limit"], std::string(method) == "reference" ? 24 : 24);
+    EXPECT_EQ(stats["gpu_ms"]["runs"].size(), 2u);
+    EXPECT_GT(stats["gpu_ms"]["median"].get<double>(), 0.0);
+    EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
+    EXPECT_TRUE(stats["compile_ms"].contains("pipeline"));
+
+    // Depth: Z, +inf exactly where the status is a miss.
+    auto depth = io::read_float_image(dir + "/d.exr");
+    ASSERT_EQ(depth.channels, std::vector<std::string>{"Z"});
+    for (std::size_t i = 0; i < 64 * 48; ++i) {
+      const bool miss = aov.data[i * nc + cs] == 0;
+      EXPECT_EQ(std::isinf(depth.data[i]), miss) << i;
+      if (!miss) {
+        EXPECT_GT(depth.data[i], 0.0f);
+      }
+    }
+    auto normal = io::read_float_image(dir + "/n.exr");
+    EXPECT_EQ(normal.channels.size(), 3u);
+    EXPECT_TRUE(fs::exists(dir + "/c.png"));
+    EXPECT_TRUE(fs::exists(dir + "/h.png"));
+  }
+}
+
+TEST(RenderCli, SeveralMethodsPrintATableAndSuffixOutputs) {
+  const auto dir = test::temp_dir("render-all");
+  auto r = run_qtrace({"render", kScenes + "/spheres.json", "--method", "all", "--size", "32x24", "--repeat", "1",
+                       "--stats", dir + "/s.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "| method")) << r.output;
+  for (const char* m : {"sphere", "relaxed", "enhanced", "reference"}) EXPECT_TRUE(fs::exists(dir + "/s-" + m + ".json")) << m;
+}
+
+TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {
+  const auto dir = test::temp_dir("render-bad");
+  const std::string out = dir + "/x.png";
+  const std::string scene = kScenes + "/spheres.json";
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> cases = {
+      {{"render", scene, "--method", "bogus", "-o", out}, "unknown method 'bogus'"},
+      {{"render", scene, "--size", "0x0", "-o", out}, "--size"},
+      {{"render", scene, "--iterations", "0", "-o", out}, "--iterations"},
+      {{"render", scene, "--fov", "180", "-o", out}, "fov"},
+      {{"render", scene, "--eye", "0,0,0", "--target", "0,0,0", "-o", out}, "eye and target"},
+      {{"render", scene, "--eye", "1,nan,2", "-o", out}, "--eye"},
+      {{"render", dir + "/missing.json", "-o", out}, "missing.json"},
+      {{"render", scene, "-o", dir + "/no/such/folder/x.png"}, "no/such/folder"},
+      {{"render", scene, "-o", dir + "/x.jpg"}, ".png"},
+      {{"render", scene, "-o", out, "--depth", dir + "/nope/d.exr"}, "nope/d.exr"},
+  };
+  for (const auto& c : cases) {
+    auto r = run_qtrace(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, c.message)) << "expected '" << c.message << "' in: " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << r.output;
+  }
+  for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+TEST(RenderCli, MalformedSceneNamesFileAndLine) {
+  const auto dir = test::temp_dir("render-scene");
+  {
+    std::ofstream f(dir + "/bad.json");
+    f << "{\n  \"qtrace_scene\": 1,\n  \"root\": {\"type\": \"sphere\", \"r\": -1}\n}\n";
+  }
+  auto r = run_qtrace({"render", dir + "/bad.json", "-o", dir + "/x.png"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "bad.json:3:")) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/x.png"));
+  auto e = run_qtrace({"emit-glsl", dir + "/bad.json"});
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_TRUE(contains(e.output, "bad.json:3:")) << e.output;
+}
+
+TEST(RenderCli, EmitGlslPrintsTheSceneAndItsCompileCost) {
+  auto r = run_qtrace({"emit-glsl", kScenes + "/spheres.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "sdf(")) << r.output;
+  auto s = run_qtrace({"emit-glsl", "--stats", kScenes + "/paper/model1.json"});
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_TRUE(contains(s.output, "glslang")) << s.output;
+  EXPECT_TRUE(contains(s.output, "pipeline creation")) << s.output;
+}
+
+}  // namespace
+}  // namespace qtrace
