@@ -21,7 +21,8 @@ TEST_F(PaperScenes, RelaxedAndEnhancedTakeFewerIterationsAndNeverFalselyHit) {
   for (int model = 0; model <= 8; ++model) {
     SCOPED_TRACE("model" + std::to_string(model));
     const auto start = std::chrono::steady_clock::now();
-    auto sc = scene::load_scene(std::string(QTRACE_TEST_SOURCE_DIR) + "/scenes/paper/model" + std::to_string(model) + ".json");
+    const std::string file = "model" + std::to_string(model) + ".json";
+    auto sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" / file);
     const auto cam = test::camera_setup(scene::camera_or_default(sc));
     const auto basis = engine::camera_basis(cam);
     const glm::dvec3 eye = test::to_dvec3(basis.eye);

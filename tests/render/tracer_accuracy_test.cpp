@@ -10,6 +10,10 @@
 //   object within half a pixel). No false miss at all. Where both hit, the stopping point lies
 //   within eps(t) of the surface (|closed-form SDF| <= eps), i.e. the depth is within the cone
 //   tolerance measured as distance to the surface. The strict pixel agreement is printed too.
+// - Strict hit/miss agreement (every pixel counted, cone hits included as disagreements) is
+//   >= 99.5 % for sphere, relaxed and enhanced at 512x512. At 128x128 it is 98.9-99.3 %: the cone
+//   hits form a band about half a pixel wide along each silhouette, so their share of the image
+//   falls as 1/resolution (measured numbers: docs/tracers.md).
 #include <gtest/gtest.h>
 
 #include "analytic.hpp"
@@ -130,6 +134,27 @@ TEST_F(TracerAccuracy, AgainstClosedFormIntersections) {
         EXPECT_GE(agree, 97.0);  // the remainder are cone hits within half a pixel of a silhouette
       }
       EXPECT_GT(cmp.both_hit, W * H / 10);  // the view really shows the objects
+    }
+  }
+}
+
+TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
+  constexpr int W = 512, H = 512;
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.name);
+    scene::Scene sc = scene::parse_json_scene(scene_json(c.prims), std::string(c.name) + ".json");
+    engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
+    const auto basis = engine::camera_basis(cam);
+    for (auto m : engine::all_methods()) {
+      SCOPED_TRACE(std::string(engine::method_name(m)));
+      const bool ref = m == engine::Method::reference;
+      auto cmp = compare(c, test::render(ctx(), sc, m, W, H, ref ? 1000 : 256, cam), basis, W, H);
+      const double agree = 100.0 * cmp.agree / cmp.pixels;
+      std::printf("  %-9s %-9s 512x512 strict hit/miss agreement %7.3f %%\n", c.name,
+                  std::string(engine::method_name(m)).c_str(), agree);
+      EXPECT_GE(agree, ref ? 99.9 : 99.5);
+      EXPECT_EQ(cmp.false_misses, 0);
+      EXPECT_EQ(cmp.cone_violations, 0);
     }
   }
 }
