@@ -18,12 +18,15 @@ RayCounts count_rays(const engine::RenderImages& images) {
     c.unconverged += status == engine::kStatusUnconverged;
     iterations += px[1];
     evaluations += px[2];
+    c.rays_in_bounds += px[2] > 0;
     c.max_iterations = std::max(c.max_iterations, double(px[1]));
     c.max_evaluations = std::max(c.max_evaluations, double(px[2]));
   }
   c.rays = n;
   c.mean_iterations = n ? iterations / n : 0;
   c.mean_evaluations = n ? evaluations / n : 0;
+  c.mean_iterations_in_bounds = c.rays_in_bounds ? iterations / c.rays_in_bounds : 0;
+  c.mean_evaluations_in_bounds = c.rays_in_bounds ? evaluations / c.rays_in_bounds : 0;
   return c;
 }
 
@@ -64,7 +67,10 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
         {"mean_iterations", c.mean_iterations},
         {"max_iterations", c.max_iterations},
         {"mean_sdf_evaluations", c.mean_evaluations},
-        {"max_sdf_evaluations", c.max_evaluations}}},
+        {"max_sdf_evaluations", c.max_evaluations},
+        {"in_bounds", c.rays_in_bounds},
+        {"mean_iterations_in_bounds", c.mean_iterations_in_bounds},
+        {"mean_sdf_evaluations_in_bounds", c.mean_evaluations_in_bounds}}},
   };
   return j.dump(2) + "\n";
 }

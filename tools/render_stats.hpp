@@ -13,6 +13,9 @@ struct RayCounts {
   std::uint64_t rays = 0, hits = 0, misses = 0, unconverged = 0;
   double mean_iterations = 0, max_iterations = 0;
   double mean_evaluations = 0, max_evaluations = 0;
+  // Rays that entered the scene's bounding box (at least one SDF evaluation), and means over them.
+  std::uint64_t rays_in_bounds = 0;
+  double mean_iterations_in_bounds = 0, mean_evaluations_in_bounds = 0;
 };
 
 // Over every pixel of the image (rays that miss the bounding box count with 0 iterations).

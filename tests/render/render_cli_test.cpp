@@ -1,6 +1,7 @@
 // `qtrace render` as a user runs it: the --stats counts equal the sums over the --aov image, the
 // outputs have the documented channels, and bad options or inputs give exit code 2, one clear
 // message and no output file.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -42,11 +43,12 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
     const int ci = channel(aov, "iterations"), ce = channel(aov, "evaluations"), cs = channel(aov, "status");
     const std::size_t nc = aov.channels.size();
     double it = 0, ev = 0, max_it = 0;
-    std::uint64_t counts[3] = {};
+    std::uint64_t counts[3] = {}, in_bounds = 0;
     for (std::size_t i = 0; i < 64 * 48; ++i) {
       it += aov.data[i * nc + ci];
       ev += aov.data[i * nc + ce];
       max_it = std::max(max_it, double(aov.data[i * nc + ci]));
+      in_bounds += aov.data[i * nc + ce] > 0;
       counts[int(aov.data[i * nc + cs])]++;
     }
     const auto& rays = stats["rays"];
@@ -57,8 +59,10 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
     EXPECT_DOUBLE_EQ(rays["mean_iterations"].get<double>(), it / (64 * 48));
     EXPECT_DOUBLE_EQ(rays["mean_sdf_evaluations"].get<double>(), ev / (64 * 48));
     EXPECT_DOUBLE_EQ(rays["max_iterations"].get<double>(), max_it);
+    EXPECT_EQ(rays["in_bounds"].get<std::uint64_t>(), in_bounds);
+    EXPECT_DOUBLE_EQ(rays["mean_sdf_evaluations_in_bounds"].get<double>(), ev / in_bounds);
     EXPECT_EQ(stats["method"], method);
-    EXPECT_EQ(stats["iteration_limit"], std::string(method) == "reference" ? 24 : 24);
+    EXPECT_EQ(stats["iteration_limit"], 24);
     EXPECT_EQ(stats["gpu_ms"]["runs"].size(), 2u);
     EXPECT_GT(stats["gpu_ms"]["median"].get<double>(), 0.0);
     EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
@@ -132,6 +136,58 @@ TEST(RenderCli, MalformedSceneNamesFileAndLine) {
   auto e = run_qtrace({"emit-glsl", dir + "/bad.json"});
   EXPECT_EQ(e.exit_code, 2) << e.output;
   EXPECT_TRUE(contains(e.output, "bad.json:3:")) << e.output;
+}
+
+// Every kind of bad scene input, through the command line: exit code 2, one line naming
+// file:line:col (and the JSON path) or the reason, and no output file. The full message catalogue is
+// tested at the library level in tests/scenegen.
+TEST(RenderCli, BadSceneFilesAreExit2WithFileLineAndNoOutput) {
+  const auto dir = test::temp_dir("render-badscene");
+  const std::string head = "{\n \"qtrace_scene\": 1,\n";
+  struct Bad {
+    std::string name, text, message;
+  };
+  std::string deep = "{\"qtrace_scene\": 1, \"root\": ";
+  for (int i = 0; i < 100000; ++i) deep += "{\"type\": \"union\", \"children\": [";
+  deep += "{\"type\": \"sphere\", \"r\": 1}";
+  for (int i = 0; i < 100000; ++i) deep += "]}";
+  deep += "}";
+  std::string many = head + " \"root\": {\"type\": \"union\", \"children\": [\n";
+  for (int i = 0; i < 5000; ++i) many += std::string(i ? "," : "") + "{\"type\": \"sphere\", \"r\": 1}\n";
+  many += "]}}\n";
+  const std::vector<Bad> cases = {
+      {"malformed.json", head + " \"root\": {\"type\": \"sphere\", \"r\": 1,}\n}\n", "malformed.json:3:"},
+      {"nan.json", head + " \"root\": {\"type\": \"sphere\", \"r\": NaN}\n}\n", "nan.json:3:"},
+      {"unknown.json", head + " \"root\": {\"type\": \"sphre\", \"r\": 1}\n}\n", "unknown.json:3:19: unknown node type"},
+      {"missing.json", head + " \"root\": {\"type\": \"box\"}\n}\n", "missing.json:3:"},
+      {"extra.json", head + " \"root\": {\"type\": \"sphere\", \"r\": 1, \"radius\": 2}\n}\n", "(at /root/radius)"},
+      {"wrongtype.json", head + " \"root\": {\"type\": \"sphere\", \"r\": \"1\"}\n}\n", "wrongtype.json:3:34:"},
+      {"inf.json", head + " \"root\": {\"type\": \"sphere\", \"r\": 1e999}\n}\n", "inf.json:3:34:"},
+      {"negative.json", head + " \"root\": {\"type\": \"sphere\", \"r\": -0.5}\n}\n", "negative.json:3:"},
+      {"zero.json", head + " \"root\": {\"type\": \"box\", \"size\": [1, 0, 1]}\n}\n", "(at /root/size/1)"},
+      {"fov.json", head + " \"camera\": {\"eye\": [0,0,5], \"target\": [0,0,0], \"up\": [0,1,0], \"fov_y\": 180},\n \"root\": {\"type\": \"sphere\", \"r\": 1}\n}\n", "(at /camera/fov_y)"},
+      {"empty.json", head + " \"root\": {\"type\": \"union\", \"children\": []}\n}\n", "empty.json:3:"},
+      {"deep.json", deep, "deep.json:1:"},
+      {"many.json", many, "many.json:"},
+      {"poly.csg", "group() {\n\tpolyhedron(points = [[0, 0, 0], [1, 0, 0], [0, 1, 0]], faces = [[0, 1, 2]], convexity = 1);\n}\n", "poly.csg:2:2: unsupported OpenSCAD node \"polyhedron\""},
+      {"malformed.csg", "group() {\n\tcube(size = [1, 1, 1], center = false)\n}\n", "malformed.csg:3:"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    { std::ofstream(dir + "/" + c.name) << c.text; }
+    auto r = run_qtrace({"render", dir + "/" + c.name, "-o", dir + "/out.png"});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, c.message)) << "expected '" << c.message << "' in: " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/out.png"));
+  }
+  // Not a readable file: a folder, a missing file.
+  for (const std::string& path : {dir, dir + "/nothing-here.json"}) {
+    auto r = run_qtrace({"render", path, "-o", dir + "/out.png"});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, path)) << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/out.png"));
+  }
 }
 
 TEST(RenderCli, EmitGlslPrintsTheSceneAndItsCompileCost) {
