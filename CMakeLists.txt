@@ -28,9 +28,7 @@ add_library(qtrace_warnings INTERFACE)
 target_compile_options(qtrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 add_subdirectory(glsl)       # qtrace_shaders: the GLSL library, embedded into the binary
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenegen/CMakeLists.txt)
-  add_subdirectory(scenegen) # qtrace_scenegen: scene files -> scene tree -> GLSL + CPU reference
-endif()
+add_subdirectory(scenegen)   # qtrace_scenegen: scene files -> scene tree -> GLSL + CPU reference
 add_subdirectory(engine)     # qtrace_engine: Vulkan compute, glslang, timestamps
 add_subdirectory(tools)      # qtrace executable: render, bench, view, emit-glsl
 

@@ -6,7 +6,7 @@ add_library(qtrace_engine STATIC
   timestamps.cpp timestamps.hpp
   renderer.cpp renderer.hpp
   shader_compiler.cpp shader_compiler.hpp
-  error.hpp)
+  bytes.hpp error.hpp)
 target_include_directories(qtrace_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qtrace_engine
   PUBLIC Vulkan::Vulkan qtrace::shaders

@@ -1,11 +1,12 @@
 #pragma once
 // A Vulkan buffer with its own memory: device-local for GPU data, host-visible for staging.
 #include <cstddef>
-#include <cstring>
 #include <span>
 #include <vector>
 
 #include <vulkan/vulkan_raii.hpp>
+
+#include "bytes.hpp"
 
 namespace qtrace::engine {
 
@@ -32,11 +33,8 @@ class Buffer {
     upload(std::as_bytes(values));
   }
   template <class T>
-  std::vector<T> download_values() const {
-    auto bytes = download();
-    std::vector<T> out(bytes.size() / sizeof(T));
-    std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
-    return out;
+  std::vector<T> download_as() const {
+    return bytes_as<T>(download());
   }
 
  private:

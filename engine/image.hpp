@@ -8,6 +8,8 @@
 
 #include <vulkan/vulkan_raii.hpp>
 
+#include "bytes.hpp"
+
 namespace qtrace::engine {
 
 class Context;
@@ -37,10 +39,7 @@ class Image {
 
   template <class T>
   std::vector<T> download_as() const {
-    auto bytes = download();
-    std::vector<T> out(bytes.size() / sizeof(T));
-    std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
-    return out;
+    return bytes_as<T>(download());
   }
 
  private:

@@ -18,8 +18,8 @@ function(qtrace_add_test name)
 endfunction()
 
 add_subdirectory(support)
-foreach(area IN ITEMS engine scenegen tracers render tools)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
-endforeach()
+add_subdirectory(engine)     # Vulkan objects, glslang, timestamps, device selection, validation
+add_subdirectory(scenegen)   # scene files, generated GLSL (golden), CPU reference (no GPU)
+add_subdirectory(tracers)    # the closed-form intersector the render tests compare against
+add_subdirectory(render)     # GPU: generated SDF vs CPU, tracers vs closed form and ground truth, `qtrace render`
+add_subdirectory(tools)      # the command line: help, smoke render, bad input

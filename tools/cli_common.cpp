@@ -65,7 +65,18 @@ std::string device_line(const engine::Context& ctx) {
 
 }  // namespace qtrace::cli
 
+#include "error.hpp"
+#include "output_file.hpp"
+#include "scene.hpp"
+
 namespace qtrace::cli {
+int exit_code_for(const std::exception& e) {
+  const bool bad_input = dynamic_cast<const UsageError*>(&e) || dynamic_cast<const scene::InputError*>(&e) ||
+                         dynamic_cast<const io::OutputError*>(&e) || dynamic_cast<const engine::NoDeviceError*>(&e) ||
+                         dynamic_cast<const engine::ShaderCompileError*>(&e);
+  return bad_input ? kExitUsage : kExitFailure;
+}
+
 int finish(const engine::Context& ctx, int code) {
   if (ctx.validation_enabled()) {
     auto messages = ctx.validation_messages();

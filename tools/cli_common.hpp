@@ -41,6 +41,10 @@ std::string device_line(const engine::Context& ctx);
 }  // namespace qtrace::cli
 
 namespace qtrace::cli {
+// The exit code of a failure: kExitUsage for bad input (options, scene files, outputs, no device,
+// shader compile errors), kExitFailure for everything else (a failed Vulkan call, a bug).
+int exit_code_for(const std::exception& e);
+
 // With validation on, any validation message turns success into failure (exit 1), so scripted
 // runs and CLI tests cannot pass over a validation error.
 int finish(const engine::Context& ctx, int code = kExitOk);

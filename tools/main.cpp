@@ -4,11 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <vulkan/vulkan.hpp>
+
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "error.hpp"
-#include "output_file.hpp"
-#include "scene.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -24,15 +23,10 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    std::fprintf(stderr, "run 'qtrace --help' for usage\n");
+    std::fprintf(stderr, "qtrace: %s (see qtrace --help)\n", e.what());
     return cli::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "qtrace: %s\n", e.what());
@@ -41,26 +35,9 @@ int main(int argc, char** argv) {
 
   try {
     return run ? run() : cli::kExitUsage;
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitUsage;
-  } catch (const scene::InputError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitUsage;
-  } catch (const io::OutputError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitUsage;
-  } catch (const engine::NoDeviceError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitUsage;
-  } catch (const engine::ShaderCompileError& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitUsage;
-  } catch (const vk::SystemError& e) {
-    std::fprintf(stderr, "qtrace: Vulkan call failed: %s\n", e.what());
-    return cli::kExitFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "qtrace: %s\n", e.what());
-    return cli::kExitFailure;
+    const bool vulkan = dynamic_cast<const vk::SystemError*>(&e) != nullptr;
+    std::fprintf(stderr, "qtrace: %s%s\n", vulkan ? "Vulkan call failed: " : "", e.what());
+    return cli::exit_code_for(e);
   }
 }

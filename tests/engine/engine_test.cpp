@@ -87,7 +87,7 @@ TEST_F(GpuTest, BufferRoundTripThroughDeviceLocalMemory) {
   std::vector<float> values(64);
   for (int i = 0; i < 64; ++i) values[i] = float(i) * 0.25f - 3.0f;
   buffer.upload_values(std::span<const float>(values));
-  EXPECT_EQ(buffer.download_values<float>(), values);
+  EXPECT_EQ(buffer.download_as<float>(), values);
 }
 
 TEST_F(GpuTest, TimestampsOfARealDispatchArePositiveAndPlausible) {

@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-const std::string kScenes = std::string(QTRACE_TEST_SOURCE_DIR) + "/scenes";
+const std::string kScenes = (std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes").string();
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 int channel(const io::FloatImage& img, const std::string& name) {

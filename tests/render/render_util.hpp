@@ -50,7 +50,7 @@ inline glm::dvec3 to_dvec3(const std::array<double, 3>& a) { return {a[0], a[1],
 // Every shipped scene file (scenes/**/*.json and *.csg), sorted.
 inline std::vector<std::filesystem::path> shipped_scenes() {
   std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(QTRACE_TEST_SOURCE_DIR) + "/scenes")) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes")) {
     auto ext = e.path().extension();
     if (ext == ".json" || ext == ".csg") out.push_back(e.path());
   }

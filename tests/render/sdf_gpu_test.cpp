@@ -54,7 +54,7 @@ TEST_F(SdfGpuTest, EveryShippedSceneMatchesTheCpuReference) {
     ctx().submit_and_wait([&](vk::CommandBuffer cb) {
       pipeline.dispatch(cb, (kPoints + 63) / 64, 1, 1, std::as_bytes(std::span(push)));
     });
-    auto values = out.download_values<float>();
+    auto values = out.download_as<float>();
 
     const double tol = kRelativeTolerance * sc.bounds.diagonal();
     double worst32 = 0, worst64 = 0;
