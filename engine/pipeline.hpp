@@ -15,7 +15,7 @@ class Image;
 
 struct Binding {
   std::uint32_t binding;
-  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eCombinedImageSampler
+  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eUniformBuffer, eCombinedImageSampler
 };
 
 struct SpecConstant {
@@ -39,6 +39,7 @@ class ComputePipeline {
   void set_storage_image(std::uint32_t binding, const Image& image);
   void set_sampled_image(std::uint32_t binding, const Image& image, vk::Sampler sampler);
   void set_storage_buffer(std::uint32_t binding, const Buffer& buffer);
+  void set_uniform_buffer(std::uint32_t binding, const Buffer& buffer);
 
   // Binds the pipeline and its set, pushes `push` (size must match), and dispatches.
   void dispatch(vk::CommandBuffer cb, std::uint32_t groups_x, std::uint32_t groups_y, std::uint32_t groups_z,

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "gpu_interface.hpp"
 #include "image.hpp"
 #include "pipeline.hpp"
 #include "shader_compiler.hpp"
@@ -13,14 +14,7 @@
 
 namespace qtrace::engine {
 
-namespace gpu {
-// The C++ side of glsl/render_interface.h.
-struct vec4 { float x, y, z, w; };
-struct uvec4 { std::uint32_t x, y, z, w; };
-#include "render_interface.h"
-static_assert(sizeof(RenderParams) == 128, "RenderParams must match the std430 push-constant block");
 static_assert(kStatusMiss == QT_STATUS_MISS && kStatusHit == QT_STATUS_HIT && kStatusUnconverged == QT_STATUS_UNCONVERGED);
-}  // namespace gpu
 
 namespace {
 
@@ -40,6 +34,8 @@ const char* tracer_define(Method m) {
     case Method::relaxed: return "QT_TRACER_RELAXED";
     case Method::enhanced: return "QT_TRACER_ENHANCED";
     case Method::reference: return "QT_TRACER_REFERENCE";
+    case Method::quadric: return "QT_TRACER_QUADRIC";
+    case Method::quadric_field: return "QT_TRACER_QUADRIC_FIELD";
   }
   return "";
 }
@@ -59,6 +55,8 @@ std::string_view method_name(Method m) {
     case Method::relaxed: return "relaxed";
     case Method::enhanced: return "enhanced";
     case Method::reference: return "reference";
+    case Method::quadric: return "quadric";
+    case Method::quadric_field: return "quadric-field";
   }
   return "?";
 }
@@ -70,9 +68,12 @@ std::optional<Method> parse_method(std::string_view name) {
 }
 
 const std::vector<Method>& all_methods() {
-  static const std::vector<Method> methods = {Method::sphere, Method::relaxed, Method::enhanced, Method::reference};
+  static const std::vector<Method> methods = {Method::sphere,    Method::relaxed, Method::enhanced,
+                                              Method::reference, Method::quadric, Method::quadric_field};
   return methods;
 }
+
+bool uses_field(Method m) { return m == Method::quadric || m == Method::quadric_field; }
 
 CameraBasis camera_basis(const CameraSetup& c) {
   Vec3 f = sub(c.target, c.eye);
@@ -93,13 +94,21 @@ struct Renderer::Impl {
   SceneShader scene;
   RenderTiming timing;
   bool float64 = false;
+  std::shared_ptr<const QuadricField> field;
   std::unique_ptr<ComputePipeline> pipeline;
   std::unique_ptr<Image> color, aov, normal;
 
-  Impl(const Context& c, const SceneShader& s, const RenderSettings& rs) : ctx(c), settings(rs), scene(s) {
+  Impl(const Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
+      : ctx(c), settings(rs), scene(s) {
     if (settings.width == 0 || settings.height == 0) throw std::invalid_argument("render: empty image");
     if (settings.tile == 0) throw std::invalid_argument("render: tile size 0");
     float64 = settings.method == Method::reference && settings.allow_float64 && ctx.info().float64;
+
+    if (uses_field(settings.method)) {
+      field = f ? std::move(f) : std::make_shared<QuadricField>(ctx, scene, settings.field);
+      settings.field = field->settings();
+      timing.field = field->stats();
+    }
 
     CompileRequest request;
     request.entry_file = "render.comp";
@@ -116,6 +125,10 @@ struct Renderer::Impl {
     desc.bindings = {{QT_BINDING_COLOR, vk::DescriptorType::eStorageImage},
                      {QT_BINDING_AOV, vk::DescriptorType::eStorageImage},
                      {QT_BINDING_NORMAL, vk::DescriptorType::eStorageImage}};
+    if (field) {
+      desc.bindings.push_back({QT_BINDING_FIELD, vk::DescriptorType::eStorageImage});
+      desc.bindings.push_back({QT_BINDING_FIELD_PARAMS, vk::DescriptorType::eUniformBuffer});
+    }
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
                            spec_float(QT_SPEC_ENHANCED_OMEGA, settings.enhanced_omega)};
@@ -128,6 +141,10 @@ struct Renderer::Impl {
     pipeline->set_storage_image(QT_BINDING_COLOR, *color);
     pipeline->set_storage_image(QT_BINDING_AOV, *aov);
     pipeline->set_storage_image(QT_BINDING_NORMAL, *normal);
+    if (field) {
+      pipeline->set_storage_image(QT_BINDING_FIELD, field->image());
+      pipeline->set_uniform_buffer(QT_BINDING_FIELD_PARAMS, field->params());
+    }
   }
 
   gpu::RenderParams params() const {
@@ -204,6 +221,7 @@ struct Renderer::Impl {
     r.timing = timing;
     r.float64 = float64;
     r.pixel_radius = params().up.w;
+    if (field) r.field = field->layout();
     r.images.width = settings.width;
     r.images.height = settings.height;
     auto bytes = color->download();
@@ -215,8 +233,9 @@ struct Renderer::Impl {
   }
 };
 
-Renderer::Renderer(const Context& ctx, const SceneShader& scene, const RenderSettings& settings)
-    : impl_(std::make_unique<Impl>(ctx, scene, settings)) {}
+Renderer::Renderer(const Context& ctx, const SceneShader& scene, const RenderSettings& settings,
+                   std::shared_ptr<const QuadricField> field)
+    : impl_(std::make_unique<Impl>(ctx, scene, settings, std::move(field))) {}
 Renderer::~Renderer() = default;
 RenderResult Renderer::render() { return impl_->render(); }
 

@@ -10,10 +10,18 @@
 #include <vector>
 
 #include "context.hpp"
+#include "quadric_field.hpp"
 
 namespace qtrace::engine {
 
-enum class Method { sphere, relaxed, enhanced, reference };
+enum class Method {
+  sphere,         // Hart 1996
+  relaxed,        // Keinert et al. 2014, omega = 1.6
+  enhanced,       // Balint & Valasek 2018, omega = 0.95
+  reference,      // ground truth: >= 1000 iterations, tight tolerance, float64 where available
+  quadric,        // Balint & Kiglics 2021, configuration (i): field steps, then enhanced on the exact SDF
+  quadric_field,  // configuration (ii): field steps, then the interpolated field alone (no SDF)
+};
 
 // Per-pixel termination status (AOV channel 3); the values of QT_STATUS_* in glsl/render_interface.h.
 inline constexpr std::uint32_t kStatusMiss = 0, kStatusHit = 1, kStatusUnconverged = 2;
@@ -21,6 +29,7 @@ inline constexpr std::uint32_t kStatusMiss = 0, kStatusHit = 1, kStatusUnconverg
 std::string_view method_name(Method m);
 std::optional<Method> parse_method(std::string_view name);
 const std::vector<Method>& all_methods();
+bool uses_field(Method m);
 
 struct CameraSetup {
   std::array<double, 3> eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
@@ -51,6 +60,7 @@ struct RenderSettings {
   float relax_omega = 1.6f;          // relaxed sphere tracing (Keinert et al. 2014)
   float enhanced_omega = 0.95f;      // enhanced sphere tracing (Balint & Valasek 2018)
   bool allow_float64 = true;         // the reference runs in float64 when the device has shaderFloat64
+  FieldSettings field;               // the quadric methods' field
 };
 
 struct RenderImages {
@@ -68,6 +78,7 @@ struct RenderTiming {
   double first_dispatch_ms = 0;      // GPU time of the warm-up frame: trace + normals + shading (+ lavapipe's JIT)
   std::vector<double> frame_ms;      // GPU time of each timed frame, tracing only (sum over its tiles)
   double median_ms = 0, min_ms = 0, max_ms = 0;
+  std::optional<FieldBuildStats> field;  // quadric methods: the field's build
 };
 
 struct RenderResult {
@@ -75,11 +86,15 @@ struct RenderResult {
   RenderTiming timing;
   bool float64 = false;              // the tracer evaluated the SDF in float64
   float pixel_radius = 0;            // tan(fov_y / 2) / H: the cone tolerance per unit of t
+  std::optional<FieldLayout> field;  // quadric methods: the grid
 };
 
 class Renderer {
  public:
-  Renderer(const Context& ctx, const SceneShader& scene, const RenderSettings& settings);
+  // The quadric methods use `field` when given (one field serves several renders of a scene),
+  // else they build their own from settings.field.
+  Renderer(const Context& ctx, const SceneShader& scene, const RenderSettings& settings,
+           std::shared_ptr<const QuadricField> field = nullptr);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

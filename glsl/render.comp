@@ -7,6 +7,8 @@
 //   QT_TRACER_RELAXED    tracers/relaxed.glsl    trace_relaxed    (Keinert et al. 2014, omega spec const)
 //   QT_TRACER_ENHANCED   tracers/enhanced.glsl   trace_enhanced   (Balint & Valasek 2018, omega spec const)
 //   QT_TRACER_REFERENCE  tracers/reference.glsl  trace_reference  (ground truth)
+//   QT_TRACER_QUADRIC        tracers/quadric.glsl  trace_quadric        (Balint & Kiglics 2021, configuration (i))
+//   QT_TRACER_QUADRIC_FIELD  tracers/quadric.glsl  trace_quadric_field  (configuration (ii): the field alone)
 //   QTRACE_FLOAT64       optional: the reference runs in float64 (needs shaderFloat64 and the scene's
 //                        `double sdf(dvec3)`); ignored by the other tracers.
 // Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95).
@@ -32,8 +34,21 @@
 #elif defined(QT_TRACER_REFERENCE)
 #include "tracers/reference.glsl"
 #define QT_TRACE trace_reference
+#elif defined(QT_TRACER_QUADRIC) || defined(QT_TRACER_QUADRIC_FIELD)
+// The quadric field (built by field/build_field.comp) and its parameters.
+layout(set = 0, binding = QT_BINDING_FIELD, rgba32f) uniform readonly image3D field_image;
+layout(set = 0, binding = QT_BINDING_FIELD_PARAMS, std140) uniform FieldUniform { FieldParams field_params; };
+#define QT_FIELD_READ
+#include "field/field.glsl"
+#include "quadric/quadric.glsl"
+#include "tracers/quadric.glsl"
+#ifdef QT_TRACER_QUADRIC
+#define QT_TRACE trace_quadric
 #else
-#error "render.comp: define one of QT_TRACER_SPHERE, QT_TRACER_RELAXED, QT_TRACER_ENHANCED, QT_TRACER_REFERENCE"
+#define QT_TRACE trace_quadric_field
+#endif
+#else
+#error "render.comp: define one of QT_TRACER_SPHERE, QT_TRACER_RELAXED, QT_TRACER_ENHANCED, QT_TRACER_REFERENCE, QT_TRACER_QUADRIC, QT_TRACER_QUADRIC_FIELD"
 #endif
 
 #if (defined(QT_TRACER_SPHERE) && \

@@ -14,7 +14,8 @@
 #define QT_BINDING_COLOR 0   // rgba8 storage image: shaded colour
 #define QT_BINDING_AOV 1     // rgba32f storage image: x depth (+inf on miss), y iterations, z SDF evaluations, w status
 #define QT_BINDING_NORMAL 2  // rgba32f storage image: xyz unit normal at the hit (0 on miss), w unused (0)
-#define QT_BINDING_FIELD 3   // reserved for the quadric field (sampler3D / storage image)
+#define QT_BINDING_FIELD 3   // quadric methods: rgba32f 3D storage image, the quadric field (read only)
+#define QT_BINDING_FIELD_PARAMS 4  // quadric methods: uniform buffer FieldParams
 
 // Work-group size of the render pass.
 #define QT_RENDER_GROUP_X 8
@@ -37,6 +38,21 @@ struct RenderParams {
 #define QT_FLAG_SHADE 1u      // write the shaded colour image (implies normals)
 #define QT_FLAG_NORMALS 2u    // write the normal image
 // With neither flag the pass traces only and writes the AOV image: that is what timed frames run.
+
+// The quadric field (paper Sec. 5): a grid of cubic cells over the scene's bounding box (grown by
+// one cell on every side). Grid point i sits at the cell centre lo + (i + 0.5) * h and stores
+// (d, (2 + k) * n): the SDF value there, and the unbounding quadric with unit axis n (towards the
+// surface, -grad f / |grad f|) and shape k in [-1, 1]. |xyz| = 0 marks a point without a usable
+// quadric (only its distance is used).
+struct FieldParams {
+    vec4 lo;       // xyz: the grid's minimum corner; w: cell edge h
+    uvec4 res;     // xyz: grid points per axis; w: rays shot per grid point when building
+    vec4 tuning;   // x: k margin (k is lowered by this much after the min over rays);
+                   // y: length unit of the quadric (0: world units as in the paper; 1: the stored distance d);
+                   // z: phase-1 exit threshold, in cells (quadric and field steps shorter than this end phase 1);
+                   // w: unused
+    vec4 build;    // x: absolute hit tolerance of the build rays; y: max steps per build ray; z, w: unused
+};
 
 // Tracer constants, as specialization constants (constant_id).
 #define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)

@@ -21,5 +21,6 @@ add_subdirectory(support)
 add_subdirectory(engine)     # Vulkan objects, glslang, timestamps, device selection, validation
 add_subdirectory(scenegen)   # scene files, generated GLSL (golden), CPU reference (no GPU)
 add_subdirectory(tracers)    # the closed-form intersector the render tests compare against
+add_subdirectory(quadric)    # quadric math (glsl/quadric/quadric.glsl) vs a double-precision oracle
 add_subdirectory(render)     # GPU: generated SDF vs CPU, tracers vs closed form and ground truth, `qtrace render`
 add_subdirectory(tools)      # the command line: help, smoke render, bad input

@@ -27,6 +27,8 @@ struct RenderOptions {
   std::string eye, target, up;
   double fov = 0;
   std::string color, depth, normal, heatmap, aov, stats;
+  engine::FieldSettings field;
+  std::string field_unit = "world";
   EngineOptions engine;
 };
 
@@ -137,6 +139,15 @@ int run_render(const RenderOptions& o) {
     throw UsageError(e.what());
   }
   settings.shade = !o.color.empty();
+  settings.field = o.field;
+  if (o.field_unit != "world" && o.field_unit != "distance")
+    throw UsageError("--field-unit: 'world' or 'distance', got '" + o.field_unit + "'");
+  settings.field.distance_unit = o.field_unit == "distance";
+  if (o.field.resolution < 3 || o.field.resolution > 256) throw UsageError("--field-res: must be in 3..256");
+  if (o.field.rays < 1 || o.field.rays > 1'000'000) throw UsageError("--field-rays: must be in 1..1000000");
+  if (!(o.field.k_margin >= 0 && o.field.k_margin <= 2)) throw UsageError("--field-margin: must be in [0, 2]");
+  if (!(o.field.phase1_threshold > 0 && o.field.phase1_threshold <= 100))
+    throw UsageError("--field-threshold: must be in (0, 100] cells");
 
   auto ctx = make_context(o.engine);
   StatsContext sctx{o.scene, sc.name, ctx->info().name, ctx->info().driver, ctx->info().api_version,
@@ -148,9 +159,11 @@ int run_render(const RenderOptions& o) {
     RayCounts counts;
   };
   std::vector<Row> rows;
+  std::shared_ptr<const engine::QuadricField> field;  // built once, shared by the quadric methods
   for (auto m : methods) {
     settings.method = m;
-    engine::Renderer renderer(*ctx, shader, settings);
+    if (engine::uses_field(m) && !field) field = std::make_shared<engine::QuadricField>(*ctx, shader, settings.field);
+    engine::Renderer renderer(*ctx, shader, settings, engine::uses_field(m) ? field : nullptr);
     auto result = renderer.render();
     auto counts = count_rays(result.images);
     write_outputs(o, m, several, result, stats_json(sctx, settings, result, counts));
@@ -161,17 +174,23 @@ int run_render(const RenderOptions& o) {
                 (unsigned long long)counts.hits, (unsigned long long)counts.misses,
                 (unsigned long long)counts.unconverged, counts.mean_iterations, counts.mean_evaluations,
                 result.float64 ? " (float64)" : "");
+    if (result.field) {
+      const auto& f = *result.field;
+      std::printf("  %s field: %ux%ux%u points, cell %.4g, %u rays per point, built in %.3f ms GPU\n",
+                  std::string(engine::method_name(m)).c_str(), f.res[0], f.res[1], f.res[2], f.cell, settings.field.rays,
+                  result.timing.field->gpu_ms);
+    }
     rows.push_back({m, std::move(result), counts});
   }
   if (several) {
     std::printf("\n%s (%d primitives), %dx%d, %d iterations, on %s\n", o.scene.c_str(), sc.primitive_count, size.width,
                 size.height, o.iterations, device_line(*ctx).c_str());
-    std::printf("| method    | GPU ms (median) | vs sphere | mean SDF evals/ray | mean iterations | hits   | unconverged |\n");
-    std::printf("|-----------|-----------------|-----------|--------------------|-----------------|--------|-------------|\n");
+    std::printf("| method        | GPU ms (median) | vs sphere | mean SDF evals/ray | mean iterations | hits   | unconverged |\n");
+    std::printf("|---------------|-----------------|-----------|--------------------|-----------------|--------|-------------|\n");
     const double base = rows.front().method == engine::Method::sphere ? rows.front().result.timing.median_ms : 0;
     for (const auto& row : rows) {
       std::string ratio = base > 0 ? fmt::format("{:.2f}x", row.result.timing.median_ms / base) : "-";
-      std::printf("| %-9s | %15.3f | %9s | %18.2f | %15.2f | %6llu | %11llu |\n",
+      std::printf("| %-13s | %15.3f | %9s | %18.2f | %15.2f | %6llu | %11llu |\n",
                   std::string(engine::method_name(row.method)).c_str(), row.result.timing.median_ms, ratio.c_str(),
                   row.counts.mean_evaluations, row.counts.mean_iterations, (unsigned long long)row.counts.hits,
                   (unsigned long long)row.counts.unconverged);
@@ -187,7 +206,8 @@ void add_render_command(CLI::App& app, Run& run) {
   auto* cmd = app.add_subcommand("render", "Render a scene (.json, .csg or .scad) with one or more tracing methods");
   cmd->add_option("scene", o->scene, "scene file")->required();
   cmd->add_option("--method", o->methods,
-                  "sphere, relaxed, enhanced or reference; a comma-separated list or 'all' renders each "
+                  "sphere, relaxed, enhanced, reference, quadric (configuration (i): field, then the exact SDF) or "
+                  "quadric-field (configuration (ii): the field alone); a comma-separated list or 'all' renders each "
                   "(output names then get -METHOD before the extension)")
       ->capture_default_str();
   cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
@@ -204,6 +224,18 @@ void add_render_command(CLI::App& app, Run& run) {
   cmd->add_option("--stats", o->stats, "statistics (.json): timing, counts, compile costs");
   cmd->add_option("--repeat", o->repeat, "timed dispatches after one warm-up; the median is reported")->capture_default_str();
   cmd->add_option("--tile", o->tile, "tile edge in pixels (one dispatch per tile)")->capture_default_str();
+  cmd->add_option("--field-res", o->field.resolution, "quadric field: grid points along the longest axis")
+      ->capture_default_str();
+  cmd->add_option("--field-rays", o->field.rays, "quadric field: rays per grid point (the paper: 70 x 70 = 4900)")
+      ->capture_default_str();
+  cmd->add_option("--field-margin", o->field.k_margin, "quadric field: k is lowered by this after the min over rays")
+      ->capture_default_str();
+  cmd->add_option("--field-unit", o->field_unit,
+                  "quadric field: length unit of the quadrics, 'world' (the paper) or 'distance' (the stored distance)")
+      ->capture_default_str();
+  cmd->add_option("--field-threshold", o->field.phase1_threshold,
+                  "quadric tracing: phase 1 ends at steps shorter than this many cells")
+      ->capture_default_str();
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_render(*o); }; });
 }

@@ -18,7 +18,8 @@ RayCounts count_rays(const engine::RenderImages& images) {
     c.unconverged += status == engine::kStatusUnconverged;
     iterations += px[1];
     evaluations += px[2];
-    c.rays_in_bounds += px[2] > 0;
+    // A ray that misses the bounding box does no work and misses; every other ray entered it.
+    c.rays_in_bounds += px[1] > 0 || px[2] > 0 || status != engine::kStatusMiss;
     c.max_iterations = std::max(c.max_iterations, double(px[1]));
     c.max_evaluations = std::max(c.max_evaluations, double(px[2]));
   }
@@ -72,6 +73,21 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
         {"mean_iterations_in_bounds", c.mean_iterations_in_bounds},
         {"mean_sdf_evaluations_in_bounds", c.mean_evaluations_in_bounds}}},
   };
+  if (r.field) {
+    const auto& f = *r.field;
+    const auto& fs = *r.timing.field;
+    j["field"] = {{"resolution", {f.res[0], f.res[1], f.res[2]}},
+                  {"cell", f.cell},
+                  {"lo", f.lo},
+                  {"rays_per_point", s.field.rays},
+                  {"k_margin", s.field.k_margin},
+                  {"unit", s.field.distance_unit ? "distance" : "world"},
+                  {"phase1_threshold_cells", s.field.phase1_threshold},
+                  {"bytes", fs.bytes},
+                  {"build_gpu_ms", fs.gpu_ms},
+                  {"glslang_ms", fs.glslang_ms},
+                  {"pipeline_ms", fs.pipeline_ms}};
+  }
   return j.dump(2) + "\n";
 }
 

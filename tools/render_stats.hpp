@@ -13,7 +13,8 @@ struct RayCounts {
   std::uint64_t rays = 0, hits = 0, misses = 0, unconverged = 0;
   double mean_iterations = 0, max_iterations = 0;
   double mean_evaluations = 0, max_evaluations = 0;
-  // Rays that entered the scene's bounding box (at least one SDF evaluation), and means over them.
+  // Rays that entered the scene's bounding box (at least one iteration or SDF evaluation, or not a
+  // miss), and means over them.
   std::uint64_t rays_in_bounds = 0;
   double mean_iterations_in_bounds = 0, mean_evaluations_in_bounds = 0;
 };

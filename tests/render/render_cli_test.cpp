@@ -28,9 +28,10 @@ int channel(const io::FloatImage& img, const std::string& name) {
 
 TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
   const auto dir = test::temp_dir("render-stats");
-  for (const char* method : {"sphere", "relaxed", "enhanced", "reference"}) {
+  for (const char* method : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"}) {
     SCOPED_TRACE(method);
     auto r = run_qtrace({"render", kScenes + "/demo.json", "--method", method, "--size", "64x48", "--iterations", "24",
+                         "--field-res", "8", "--field-rays", "64",
                          "--repeat", "2", "--stats", dir + "/s.json", "--aov", dir + "/a.exr", "--depth", dir + "/d.exr",
                          "--normal", dir + "/n.exr", "-o", dir + "/c.png", "--heatmap", dir + "/h.png"});
     ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -48,7 +49,7 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
       it += aov.data[i * nc + ci];
       ev += aov.data[i * nc + ce];
       max_it = std::max(max_it, double(aov.data[i * nc + ci]));
-      in_bounds += aov.data[i * nc + ce] > 0;
+      in_bounds += aov.data[i * nc + ci] > 0 || aov.data[i * nc + ce] > 0 || aov.data[i * nc + cs] != 0;
       counts[int(aov.data[i * nc + cs])]++;
     }
     const auto& rays = stats["rays"];
@@ -67,6 +68,13 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
     EXPECT_GT(stats["gpu_ms"]["median"].get<double>(), 0.0);
     EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
     EXPECT_TRUE(stats["compile_ms"].contains("pipeline"));
+    const bool quadric = std::string(method).rfind("quadric", 0) == 0;
+    EXPECT_EQ(stats.contains("field"), quadric);
+    if (quadric) {
+      EXPECT_EQ(stats["field"]["rays_per_point"], 64);
+      EXPECT_EQ(stats["field"]["resolution"][0].get<int>(), 8);  // demo.json's longest axes are x and z
+      EXPECT_GT(stats["field"]["build_gpu_ms"].get<double>(), 0.0);
+    }
 
     // Depth: Z, +inf exactly where the status is a miss.
     auto depth = io::read_float_image(dir + "/d.exr");
@@ -88,10 +96,11 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
 TEST(RenderCli, SeveralMethodsPrintATableAndSuffixOutputs) {
   const auto dir = test::temp_dir("render-all");
   auto r = run_qtrace({"render", kScenes + "/spheres.json", "--method", "all", "--size", "32x24", "--repeat", "1",
-                       "--stats", dir + "/s.json"});
+                       "--field-res", "6", "--field-rays", "32", "--stats", dir + "/s.json"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "| method")) << r.output;
-  for (const char* m : {"sphere", "relaxed", "enhanced", "reference"}) EXPECT_TRUE(fs::exists(dir + "/s-" + m + ".json")) << m;
+  for (const char* m : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"})
+    EXPECT_TRUE(fs::exists(dir + "/s-" + std::string(m) + ".json")) << m;
 }
 
 TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {
@@ -104,6 +113,8 @@ TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {
   };
   const std::vector<Bad> cases = {
       {{"render", scene, "--method", "bogus", "-o", out}, "unknown method 'bogus'"},
+      {{"render", scene, "--method", "quadric", "--field-res", "1", "-o", out}, "--field-res"},
+      {{"render", scene, "--method", "quadric", "--field-unit", "inches", "-o", out}, "--field-unit"},
       {{"render", scene, "--size", "0x0", "-o", out}, "--size"},
       {{"render", scene, "--iterations", "0", "-o", out}, "--iterations"},
       {{"render", scene, "--fov", "180", "-o", out}, "fov"},

@@ -69,6 +69,10 @@ std::vector<Case> cases() {
 
 class TracerAccuracy : public test::GpuTest {};
 
+// The methods that trace the exact SDF alone (the quadric methods have their own tests).
+const engine::Method kSphereFamily[] = {engine::Method::sphere, engine::Method::relaxed, engine::Method::enhanced,
+                                        engine::Method::reference};
+
 struct Comparison {
   int pixels = 0, agree = 0, false_hits = 0, false_misses = 0, cone_violations = 0, unconverged = 0, both_hit = 0;
   double worst_depth = 0;        // |t - t_exact| where both hit
@@ -114,7 +118,7 @@ TEST_F(TracerAccuracy, AgainstClosedFormIntersections) {
     const double size = sc.bounds.diagonal();
     engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
     const auto basis = engine::camera_basis(cam);
-    for (auto m : engine::all_methods()) {
+    for (auto m : kSphereFamily) {
       SCOPED_TRACE(std::string(engine::method_name(m)));
       const bool ref = m == engine::Method::reference;
       auto r = test::render(ctx(), sc, m, W, H, ref ? 1000 : 256, cam);
@@ -145,7 +149,7 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
     scene::Scene sc = scene::parse_json_scene(scene_json(c.prims), std::string(c.name) + ".json");
     engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
     const auto basis = engine::camera_basis(cam);
-    for (auto m : engine::all_methods()) {
+    for (auto m : kSphereFamily) {
       SCOPED_TRACE(std::string(engine::method_name(m)));
       const bool ref = m == engine::Method::reference;
       auto cmp = compare(c, test::render(ctx(), sc, m, W, H, ref ? 1000 : 256, cam), basis, W, H);

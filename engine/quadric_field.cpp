@@ -1,0 +1,117 @@
+#include "quadric_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "gpu_interface.hpp"
+#include "pipeline.hpp"
+#include "renderer.hpp"
+#include "shader_compiler.hpp"
+#include "timestamps.hpp"
+
+namespace qtrace::engine {
+
+FieldLayout field_layout(const std::array<double, 3>& lo, const std::array<double, 3>& hi, std::uint32_t resolution) {
+  if (resolution < 2) throw std::invalid_argument("field resolution must be at least 2");
+  double longest = 0;
+  for (int a = 0; a < 3; ++a) longest = std::max(longest, hi[a] - lo[a]);
+  if (!(longest > 0)) throw std::invalid_argument("field: empty bounding box");
+  // `resolution` points along the longest axis, two of them (one cell each side) outside the box.
+  FieldLayout l;
+  l.cell = longest / double(resolution - 2 > 0 ? resolution - 2 : 1);
+  for (int a = 0; a < 3; ++a) {
+    const double size = hi[a] - lo[a];
+    l.res[a] = std::max<std::uint32_t>(2, std::uint32_t(std::ceil(size / l.cell - 1e-9)) + 2);
+    const double span = l.res[a] * l.cell;
+    l.lo[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * span;
+  }
+  return l;
+}
+
+namespace {
+
+gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
+  gpu::FieldParams p{};
+  p.lo = {float(l.lo[0]), float(l.lo[1]), float(l.lo[2]), float(l.cell)};
+  p.res = {l.res[0], l.res[1], l.res[2], s.rays};
+  p.tuning = {s.k_margin, s.distance_unit ? 1.0f : 0.0f, s.phase1_threshold, 0};
+  p.build = {float(s.hit_tolerance * l.cell), float(s.build_steps), 0, 0};
+  return p;
+}
+
+}  // namespace
+
+struct QuadricField::Passes {
+  std::unique_ptr<ComputePipeline> init, rays, finish;
+};
+
+QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const FieldSettings& settings)
+    : ctx_(ctx), settings_(settings), layout_(field_layout(scene.lo, scene.hi, settings.resolution)) {
+  if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
+  // Compile the three passes.
+  PipelineDesc desc;
+  desc.bindings = {{0, vk::DescriptorType::eStorageImage}, {1, vk::DescriptorType::eStorageBuffer},
+                   {2, vk::DescriptorType::eUniformBuffer}};
+  Passes passes;
+  auto make = [&](const char* define) {
+    CompileStats cs;
+    auto spirv = compile_compute({"field/build_field.comp", {{define, "1"}}, {{"scene.glsl", scene.glsl}}}, &cs);
+    stats_.glslang_ms += cs.milliseconds;
+    auto p = std::make_unique<ComputePipeline>(ctx, spirv, desc);
+    stats_.pipeline_ms += p->creation_ms();
+    return p;
+  };
+  passes.init = make("QT_FIELD_PASS_INIT");
+  passes.rays = make("QT_FIELD_PASS_RAYS");
+  passes.finish = make("QT_FIELD_PASS_FINISH");
+
+  image_ = std::make_unique<Image>(ctx, ImageDesc{layout_.res[0], layout_.res[1], layout_.res[2],
+                                                  vk::Format::eR32G32B32A32Sfloat, false, true});
+  stats_.bytes = image_->byte_size();
+  Buffer k_bits(ctx, layout_.points() * 4, vk::BufferUsageFlagBits::eStorageBuffer, MemoryKind::device_local);
+  params_ = std::make_unique<Buffer>(ctx, sizeof(gpu::FieldParams), vk::BufferUsageFlagBits::eUniformBuffer,
+                                     MemoryKind::host_visible);
+
+  // A warm-up on a 1-point grid with one ray JITs the three pipelines (lavapipe compiles at the first
+  // dispatch), so the timed build below measures the build alone.
+  FieldLayout tiny = layout_;
+  tiny.res = {1, 1, 1};
+  FieldSettings one = settings;
+  one.rays = 1;
+  Image warm_image(ctx, ImageDesc{1, 1, 1, vk::Format::eR32G32B32A32Sfloat, false, true});
+  Buffer warm_bits(ctx, 4, vk::BufferUsageFlagBits::eStorageBuffer, MemoryKind::device_local);
+  Buffer warm_params(ctx, sizeof(gpu::FieldParams), vk::BufferUsageFlagBits::eUniformBuffer, MemoryKind::host_visible);
+  const auto wp = field_params(tiny, one);
+  warm_params.upload(std::as_bytes(std::span(&wp, 1)));
+  const auto fp = field_params(layout_, settings);
+  params_->upload(std::as_bytes(std::span(&fp, 1)));
+
+  TimestampQueries stamps(ctx, 2);
+  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const FieldLayout& l, std::uint32_t rays) {
+    for (auto* p : {passes.init.get(), passes.rays.get(), passes.finish.get()}) {
+      p->set_storage_image(0, img);
+      p->set_storage_buffer(1, bits);
+      p->set_uniform_buffer(2, ubo);
+    }
+    const auto points = std::uint32_t(l.points());
+    ctx.submit_and_wait([&](vk::CommandBuffer cb) {
+      stamps.reset(cb);
+      stamps.stamp(cb, 0);
+      passes.init->dispatch(cb, (points + 63) / 64, 1, 1);
+      compute_barrier(cb);
+      passes.rays->dispatch(cb, (rays + 63) / 64, l.res[0] * l.res[1], l.res[2]);
+      compute_barrier(cb);
+      passes.finish->dispatch(cb, (points + 63) / 64, 1, 1);
+      compute_barrier(cb);
+      stamps.stamp(cb, 1);
+    });
+    return stamps.ms(0, 1);
+  };
+  run(warm_image, warm_bits, warm_params, tiny, 1);
+  stats_.gpu_ms = run(*image_, k_bits, *params_, layout_, settings.rays);
+}
+
+QuadricField::~QuadricField() = default;
+
+}  // namespace qtrace::engine

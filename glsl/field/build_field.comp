@@ -1,0 +1,132 @@
+#version 460
+// Builds the quadric field (paper Sec. 5) in three passes, chosen by a define:
+//   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
+//                         (central differences), stored as (d, n); the k accumulator is reset.
+//   QT_FIELD_PASS_RAYS    one invocation per (grid point, ray): sphere-trace the ray from p_c; at a hit,
+//                         solve for the k of the quadric through the hit (quadric_k_for_point) and
+//                         take the minimum over the point's rays with an atomic min on an
+//                         order-preserving integer encoding of the float.
+//   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
+// Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
+// code's latitude-longitude grid, which crowds its poles.
+// Rays that leave the box without a hit add no constraint (the box holds the whole solid). A ray that
+// runs out of steps, or a hit that no k in [-1, 1] keeps out of the empty side, makes the grid
+// point's quadric unusable (its stored distance is still used). Grid points none of whose rays hit
+// get k = -1, the narrowest quadric.
+#extension GL_GOOGLE_include_directive : require
+
+#include "render_interface.h"
+#include "scene_api.glsl"
+#include "quadric/quadric.glsl"
+
+layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
+
+layout(set = 0, binding = 0, rgba32f) uniform image3D field_image;
+layout(set = 0, binding = 1, std430) buffer KBits { uint k_bits[]; };
+layout(set = 0, binding = 2, std140) uniform FieldUniform { FieldParams field_params; };
+
+#include "field/field.glsl"
+
+// Order-preserving map of floats to uints: a < b  <=>  ordered(a) < ordered(b).
+uint ordered(float f) {
+    uint u = floatBitsToUint(f);
+    return (u & 0x80000000u) != 0u ? ~u : (u | 0x80000000u);
+}
+float unordered(uint u) {
+    return uintBitsToFloat((u & 0x80000000u) != 0u ? (u & 0x7fffffffu) : ~u);
+}
+
+const float K_NO_HIT = 2.0;    // initial value: no ray hit
+const float K_INVALID = -3.0;  // no usable quadric
+
+uint linear_index(uvec3 i) { return (i.z * field_params.res.y + i.y) * field_params.res.x + i.x; }
+
+#if defined(QT_FIELD_PASS_INIT) || defined(QT_FIELD_PASS_FINISH)
+uvec3 point_index() {
+    uint id = gl_GlobalInvocationID.x;
+    uvec3 r = field_params.res.xyz;
+    return uvec3(id % r.x, (id / r.x) % r.y, id / (r.x * r.y));
+}
+#endif
+
+void main() {
+#if defined(QT_FIELD_PASS_INIT)
+    uvec3 r = field_params.res.xyz;
+    if (gl_GlobalInvocationID.x >= r.x * r.y * r.z) return;
+    uvec3 i = point_index();
+    vec3 p = field_point(i);
+    float h = 1e-3 * field_params.lo.w;
+    float d = sdf(p);
+    vec3 g = vec3(sdf(p + vec3(h, 0, 0)) - sdf(p - vec3(h, 0, 0)), sdf(p + vec3(0, h, 0)) - sdf(p - vec3(0, h, 0)),
+                  sdf(p + vec3(0, 0, h)) - sdf(p - vec3(0, 0, h)));
+    float len = length(g);
+    bool ok = len > 0.0 && !isinf(len) && !isnan(len);
+    // Towards the surface: down the gradient outside the solid, up it inside.
+    vec3 n = ok ? -sign(d == 0.0 ? 1.0 : d) * g / len : vec3(0.0);
+    imageStore(field_image, ivec3(i), vec4(d, n));
+    k_bits[linear_index(i)] = ordered(ok ? K_NO_HIT : K_INVALID);
+
+#elif defined(QT_FIELD_PASS_RAYS)
+    uint ray = gl_GlobalInvocationID.x;
+    uvec3 i = uvec3(gl_GlobalInvocationID.y % field_params.res.x, gl_GlobalInvocationID.y / field_params.res.x,
+                    gl_GlobalInvocationID.z);
+    uint rays = field_params.res.w;
+    if (ray >= rays || i.y >= field_params.res.y) return;
+    vec4 texel = imageLoad(field_image, ivec3(i));
+    vec3 n = texel.yzw;
+    if (dot(n, n) < 0.25) return;  // no axis: already invalid
+    float d = texel.x;
+    vec3 pc = field_point(i);
+
+    // Fibonacci sphere direction.
+    float z = 1.0 - 2.0 * (float(ray) + 0.5) / float(rays);
+    float rho = sqrt(max(1.0 - z * z, 0.0));
+    float phi = float(ray) * 2.39996322972865332;  // golden angle
+    vec3 v = vec3(rho * cos(phi), rho * sin(phi), z);
+
+    // Exit from the grid's box (pc is inside it).
+    vec3 lo = field_params.lo.xyz, hi = lo + vec3(field_params.res.xyz) * field_params.lo.w;
+    vec3 inv = 1.0 / v;
+    vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
+    float t_exit = min(min(t_far.x, t_far.y), t_far.z);
+
+    // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
+    float tol = field_params.build.x;
+    uint max_steps = uint(field_params.build.y);
+    float t = 0.0;
+    bool hit = false, converged = false;
+    for (uint s = 0u; s < max_steps; ++s) {
+        float r = abs(sdf(pc + t * v));
+        if (r < tol) { hit = true; converged = true; break; }
+        t += r;
+        if (t > t_exit) { converged = true; break; }
+    }
+    uint slot = linear_index(i);
+    if (!converged) {
+        atomicMin(k_bits[slot], ordered(K_INVALID));
+        return;
+    }
+    if (!hit) return;
+    float unit = field_quadric_unit(d);
+    vec3 q = t * v / unit;
+    float qy = dot(q, n);
+    float qx = length(q - qy * n);  // the radial part directly: no cancellation near the axis
+    float k = quadric_k_for_point(qx, qy);
+    // A hit that even the narrowest quadric cannot keep out of its empty side: no quadric here.
+    if (quadric_in_empty_side(k, n, q)) k = K_INVALID;
+    atomicMin(k_bits[slot], ordered(k));
+
+#elif defined(QT_FIELD_PASS_FINISH)
+    uvec3 r = field_params.res.xyz;
+    if (gl_GlobalInvocationID.x >= r.x * r.y * r.z) return;
+    uvec3 i = point_index();
+    vec4 texel = imageLoad(field_image, ivec3(i));
+    float k = unordered(k_bits[linear_index(i)]);
+    bool valid = k > -1.5;
+    if (k > 1.5) k = -1.0;  // no ray hit anything: the narrowest quadric
+    k = max(k - field_params.tuning.x, -1.0);
+    imageStore(field_image, ivec3(i), field_encode(texel.x, k, texel.yzw, valid));
+#else
+#error "build_field.comp: define one of QT_FIELD_PASS_INIT, QT_FIELD_PASS_RAYS, QT_FIELD_PASS_FINISH"
+#endif
+}
