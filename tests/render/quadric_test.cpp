@@ -13,20 +13,6 @@ namespace {
 
 class Quadric : public test::GpuTest {};
 
-engine::RenderResult render_with_field(const engine::Context& ctx, const scene::Scene& sc, engine::Method m,
-                                       std::uint32_t W, std::uint32_t H, std::uint32_t iterations,
-                                       const engine::CameraSetup& cam, const engine::FieldSettings& field) {
-  engine::RenderSettings s;
-  s.method = m;
-  s.width = W;
-  s.height = H;
-  s.max_iterations = iterations;
-  s.camera = cam;
-  s.shade = false;
-  s.field = field;
-  return engine::Renderer(ctx, test::shader_for(sc), s).render();
-}
-
 struct Agreement {
   int pixels = 0, false_misses = 0, false_hits = 0, unconverged = 0, both = 0;
   double mean_evals = 0, mean_iterations = 0, worst_depth_cells = 0, mean_depth_cells = 0;
@@ -82,8 +68,8 @@ TEST_F(Quadric, PaperScenesConfigurationOneMatchesTheGroundTruth) {
     const auto basis = engine::camera_basis(cam);
     auto truth = test::render(ctx(), sc, engine::Method::reference, W, H, 1000, cam);
     auto enhanced = test::render(ctx(), sc, engine::Method::enhanced, W, H, kIterations, cam);
-    auto quadric = render_with_field(ctx(), sc, engine::Method::quadric, W, H, kIterations, cam, field);
-    auto approx = render_with_field(ctx(), sc, engine::Method::quadric_field, W, H, kIterations, cam, field);
+    auto quadric = test::render(ctx(), sc, engine::Method::quadric, W, H, kIterations, cam, field);
+    auto approx = test::render(ctx(), sc, engine::Method::quadric_field, W, H, kIterations, cam, field);
     const double cell = quadric.field->cell;
     auto e = against_truth(sc, enhanced, truth, basis, cell);
     auto q = against_truth(sc, quadric, truth, basis, cell);

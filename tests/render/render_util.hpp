@@ -24,7 +24,7 @@ inline engine::CameraSetup camera_setup(const scene::Camera& c) {
 
 inline engine::RenderResult render(const engine::Context& ctx, const scene::Scene& sc, engine::Method method,
                                    std::uint32_t width, std::uint32_t height, std::uint32_t iterations,
-                                   const engine::CameraSetup& camera) {
+                                   const engine::CameraSetup& camera, const engine::FieldSettings& field = {}) {
   engine::RenderSettings s;
   s.method = method;
   s.width = width;
@@ -33,6 +33,7 @@ inline engine::RenderResult render(const engine::Context& ctx, const scene::Scen
   s.camera = camera;
   s.shade = false;
   s.repeat = 1;
+  s.field = field;
   engine::Renderer renderer(ctx, shader_for(sc), s);
   return renderer.render();
 }
