@@ -1,6 +1,8 @@
 // `qtrace render SCENE`: render a scene with one or more methods and write what a researcher needs
 // to judge them: the picture, depth, normals, where the work went (heatmap, AOVs), and statistics.
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -157,16 +159,28 @@ int run_render(const RenderOptions& o) {
     engine::Method method;
     engine::RenderResult result;
     RayCounts counts;
+    std::optional<Accuracy> accuracy;
   };
+  // With the ground truth among the methods it is rendered first, so every other method's stats
+  // and the table can say how far it is from it.
+  std::vector<engine::Method> order = methods;
+  std::stable_partition(order.begin(), order.end(), [](engine::Method m) { return m == engine::Method::reference; });
+  const bool with_truth = order.front() == engine::Method::reference && several;
+  const double scene_size = sc.bounds.diagonal();
+
   std::vector<Row> rows;
   std::shared_ptr<const engine::QuadricField> field;  // built once, shared by the quadric methods
-  for (auto m : methods) {
+  for (auto m : order) {
     settings.method = m;
     if (engine::uses_field(m) && !field) field = std::make_shared<engine::QuadricField>(*ctx, shader, settings.field);
     engine::Renderer renderer(*ctx, shader, settings, engine::uses_field(m) ? field : nullptr);
-    auto result = renderer.render();
-    auto counts = count_rays(result.images);
-    write_outputs(o, m, several, result, stats_json(sctx, settings, result, counts));
+    Row row{m, renderer.render(), {}, {}};
+    row.counts = count_rays(row.result.images);
+    const auto& result = row.result;
+    const auto& counts = row.counts;
+    if (with_truth) row.accuracy = compare_to_truth(result.images, rows.empty() ? result.images : rows.front().result.images);
+    write_outputs(o, m, several, result,
+                  stats_json(sctx, settings, result, counts, with_truth ? &*row.accuracy : nullptr, scene_size));
     std::printf("%s: %.3f ms GPU (median of %d; min %.3f, max %.3f), %dx%d, %u iterations max: %llu hits, %llu misses, "
                 "%llu unconverged; mean %.2f iterations, %.2f SDF evaluations per ray%s\n",
                 std::string(engine::method_name(m)).c_str(), result.timing.median_ms, o.repeat, result.timing.min_ms,
@@ -180,21 +194,42 @@ int run_render(const RenderOptions& o) {
                   std::string(engine::method_name(m)).c_str(), f.res[0], f.res[1], f.res[2], f.cell, settings.field.rays,
                   result.timing.field->gpu_ms);
     }
-    rows.push_back({m, std::move(result), counts});
+    rows.push_back(std::move(row));
   }
   if (several) {
     std::printf("\n%s (%d primitives), %dx%d, %d iterations, on %s\n", o.scene.c_str(), sc.primitive_count, size.width,
                 size.height, o.iterations, device_line(*ctx).c_str());
-    std::printf("| method        | GPU ms (median) | vs sphere | mean SDF evals/ray | mean iterations | hits   | unconverged |\n");
-    std::printf("|---------------|-----------------|-----------|--------------------|-----------------|--------|-------------|\n");
-    const double base = rows.front().method == engine::Method::sphere ? rows.front().result.timing.median_ms : 0;
-    for (const auto& row : rows) {
+    std::printf("| method        | GPU ms (median) | vs sphere | mean SDF evals/ray | mean iterations | hits   | unconverged |%s\n",
+                with_truth ? " status != ref | mean depth err / size | depth err sum vs sphere |" : "");
+    std::printf("|---------------|-----------------|-----------|--------------------|-----------------|--------|-------------|%s\n",
+                with_truth ? "---------------|-----------------------|-------------------------|" : "");
+    auto find = [&](engine::Method m) -> const Row* {
+      for (const auto& r : rows)
+        if (r.method == m) return &r;
+      return nullptr;
+    };
+    const Row* sphere = find(engine::Method::sphere);
+    const double base = sphere ? sphere->result.timing.median_ms : 0;
+    for (auto m : methods) {
+      const Row& row = *find(m);
       std::string ratio = base > 0 ? fmt::format("{:.2f}x", row.result.timing.median_ms / base) : "-";
-      std::printf("| %-13s | %15.3f | %9s | %18.2f | %15.2f | %6llu | %11llu |\n",
+      std::printf("| %-13s | %15.3f | %9s | %18.2f | %15.2f | %6llu | %11llu |",
                   std::string(engine::method_name(row.method)).c_str(), row.result.timing.median_ms, ratio.c_str(),
                   row.counts.mean_evaluations, row.counts.mean_iterations, (unsigned long long)row.counts.hits,
                   (unsigned long long)row.counts.unconverged);
+      if (with_truth) {
+        const auto& a = *row.accuracy;
+        const double sphere_sum = sphere ? sphere->accuracy->sum_depth_error : 0;
+        std::string rel = sphere_sum > 0 ? fmt::format("{:.4f}", a.sum_depth_error / sphere_sum) : "-";
+        std::printf(" %13llu | %21.3g | %23s |", (unsigned long long)a.status_differs, a.mean_depth_error / scene_size,
+                    rel.c_str());
+      }
+      std::printf("\n");
     }
+    if (with_truth)
+      std::printf("(against the reference render: pixels whose miss/hit/unconverged status differs; |depth - reference "
+                  "depth| over the pixels both hit; its sum relative to sphere tracing's, in the spirit of the paper's "
+                  "Table 1)\n");
   }
   return finish(*ctx);
 }

@@ -1,6 +1,7 @@
 #include "render_stats.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <nlohmann/json.hpp>
 
@@ -31,8 +32,26 @@ RayCounts count_rays(const engine::RenderImages& images) {
   return c;
 }
 
+Accuracy compare_to_truth(const engine::RenderImages& img, const engine::RenderImages& truth) {
+  Accuracy a;
+  const std::size_t n = std::size_t(img.width) * img.height;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* px = &img.aov[i * 4];
+    const float* tx = &truth.aov[i * 4];
+    a.status_differs += px[3] != tx[3];
+    if (std::uint32_t(px[3]) == engine::kStatusHit && std::uint32_t(tx[3]) == engine::kStatusHit) {
+      const double e = std::abs(double(px[0]) - double(tx[0]));
+      a.both_hit++;
+      a.sum_depth_error += e;
+      a.max_depth_error = std::max(a.max_depth_error, e);
+    }
+  }
+  a.mean_depth_error = a.both_hit ? a.sum_depth_error / a.both_hit : 0;
+  return a;
+}
+
 std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s, const engine::RenderResult& r,
-                       const RayCounts& c) {
+                       const RayCounts& c, const Accuracy* acc, double size) {
   using nlohmann::json;
   const auto& cam = s.camera;
   json j = {
@@ -73,6 +92,15 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
         {"mean_iterations_in_bounds", c.mean_iterations_in_bounds},
         {"mean_sdf_evaluations_in_bounds", c.mean_evaluations_in_bounds}}},
   };
+  if (acc) {
+    j["vs_reference"] = {{"status_differs", acc->status_differs},
+                         {"both_hit", acc->both_hit},
+                         {"sum_depth_error", acc->sum_depth_error},
+                         {"mean_depth_error", acc->mean_depth_error},
+                         {"max_depth_error", acc->max_depth_error},
+                         {"mean_depth_error_rel_size", acc->mean_depth_error / size},
+                         {"max_depth_error_rel_size", acc->max_depth_error / size}};
+  }
   if (r.field) {
     const auto& f = *r.field;
     const auto& fs = *r.timing.field;

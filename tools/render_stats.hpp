@@ -22,6 +22,15 @@ struct RayCounts {
 // Over every pixel of the image (rays that miss the bounding box count with 0 iterations).
 RayCounts count_rays(const engine::RenderImages& images);
 
+// A render against the ground truth (the reference method's render of the same view).
+struct Accuracy {
+  std::uint64_t status_differs = 0;  // pixels whose status (miss / hit / unconverged) differs from the truth's
+  std::uint64_t both_hit = 0;        // pixels both hit
+  double sum_depth_error = 0;        // sum of |t - t_truth| over the pixels both hit
+  double mean_depth_error = 0, max_depth_error = 0;
+};
+Accuracy compare_to_truth(const engine::RenderImages& images, const engine::RenderImages& truth);
+
 struct StatsContext {
   std::string scene_file, scene_name, device, driver, api_version;
   double scene_glsl_ms = 0;   // scene GLSL generation
@@ -29,7 +38,10 @@ struct StatsContext {
   int primitives = 0;
 };
 
+// `accuracy` (when the ground truth was rendered too) adds a "vs_reference" section; depth errors
+// are given absolute and relative to `scene_size`.
 std::string stats_json(const StatsContext& context, const engine::RenderSettings& settings,
-                       const engine::RenderResult& result, const RayCounts& counts);
+                       const engine::RenderResult& result, const RayCounts& counts,
+                       const Accuracy* accuracy = nullptr, double scene_size = 1);
 
 }  // namespace qtrace::cli

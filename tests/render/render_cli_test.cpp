@@ -99,8 +99,20 @@ TEST(RenderCli, SeveralMethodsPrintATableAndSuffixOutputs) {
                        "--field-res", "6", "--field-rays", "32", "--stats", dir + "/s.json"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "| method")) << r.output;
-  for (const char* m : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"})
-    EXPECT_TRUE(fs::exists(dir + "/s-" + std::string(m) + ".json")) << m;
+  EXPECT_TRUE(contains(r.output, "status != ref")) << r.output;
+  for (const char* m : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"}) {
+    SCOPED_TRACE(m);
+    std::ifstream in(dir + "/s-" + std::string(m) + ".json");
+    ASSERT_TRUE(in.good());
+    auto stats = nlohmann::json::parse(in);
+    // The ground truth was rendered too, so every method is compared with it; itself exactly.
+    ASSERT_TRUE(stats.contains("vs_reference"));
+    if (std::string(m) == "reference") {
+      EXPECT_EQ(stats["vs_reference"]["status_differs"], 0);
+      EXPECT_EQ(stats["vs_reference"]["max_depth_error"], 0.0);
+    }
+    EXPECT_LE(stats["vs_reference"]["both_hit"].get<std::uint64_t>(), stats["rays"]["hits"].get<std::uint64_t>());
+  }
 }
 
 TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {
