@@ -6,6 +6,7 @@ add_library(qtrace_engine STATIC
   timestamps.cpp timestamps.hpp
   renderer.cpp renderer.hpp
   quadric_field.cpp quadric_field.hpp gpu_interface.hpp
+  presenter.cpp presenter.hpp
   shader_compiler.cpp shader_compiler.hpp
   bytes.hpp error.hpp)
 target_include_directories(qtrace_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -178,29 +178,34 @@ struct Renderer::Impl {
 
   // One frame: every tile, each bracketed by timestamps; returns the summed GPU milliseconds.
   // `outputs` = also write normals (and the shaded colour); timed frames trace only.
-  double frame(TimestampQueries& stamps, std::uint32_t tiles_x, std::uint32_t tiles_y, bool outputs) {
+  double frame(TimestampQueries& stamps, bool outputs) {
     gpu::RenderParams p = params();
     if (!outputs) p.control.y = 0;
-    const std::uint32_t T = settings.tile;
     ctx.submit_and_wait([&](vk::CommandBuffer cb) {
       stamps.reset(cb);
-      std::uint32_t q = 0;
-      for (std::uint32_t ty = 0; ty < tiles_y; ++ty)
-        for (std::uint32_t tx = 0; tx < tiles_x; ++tx) {
-          p.image.z = tx * T;
-          p.image.w = ty * T;
-          const std::uint32_t w = std::min(T, settings.width - tx * T), h = std::min(T, settings.height - ty * T);
-          stamps.stamp(cb, q++);
-          pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X, (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y,
-                             1, std::as_bytes(std::span(&p, 1)));
-          stamps.stamp(cb, q++);
-        }
+      record_tiles(cb, p, &stamps);
     });
     auto values = stamps.read();
     double total = 0;
     for (std::size_t i = 0; i + 1 < values.size(); i += 2)
       total += timestamp_delta_ms(values[i], values[i + 1], ctx.info().timestamp_period_ns, ctx.info().timestamp_valid_bits);
     return total;
+  }
+
+  void record_tiles(vk::CommandBuffer cb, gpu::RenderParams p, const TimestampQueries* stamps) const {
+    const std::uint32_t T = settings.tile;
+    const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
+    std::uint32_t q = 0;
+    for (std::uint32_t ty = 0; ty < tiles_y; ++ty)
+      for (std::uint32_t tx = 0; tx < tiles_x; ++tx) {
+        p.image.z = tx * T;
+        p.image.w = ty * T;
+        const std::uint32_t w = std::min(T, settings.width - tx * T), h = std::min(T, settings.height - ty * T);
+        if (stamps) stamps->stamp(cb, q++);
+        pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X,
+                           (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y, 1, std::as_bytes(std::span(&p, 1)));
+        if (stamps) stamps->stamp(cb, q++);
+      }
   }
 
   RenderResult render() {
@@ -211,8 +216,8 @@ struct Renderer::Impl {
     // The warm-up frame writes every output (lavapipe JITs the pipeline here); the timed frames
     // then trace only, so the times compare methods and not shading. The AOV image they write is
     // identical to the warm-up's (the trace does not depend on the flags).
-    timing.first_dispatch_ms = frame(stamps, tiles_x, tiles_y, true);
-    for (int i = 0; i < std::max(settings.repeat, 1); ++i) timing.frame_ms.push_back(frame(stamps, tiles_x, tiles_y, false));
+    timing.first_dispatch_ms = frame(stamps, true);
+    for (int i = 0; i < std::max(settings.repeat, 1); ++i) timing.frame_ms.push_back(frame(stamps, false));
     timing.median_ms = median(timing.frame_ms);
     timing.min_ms = *std::min_element(timing.frame_ms.begin(), timing.frame_ms.end());
     timing.max_ms = *std::max_element(timing.frame_ms.begin(), timing.frame_ms.end());
@@ -238,5 +243,14 @@ Renderer::Renderer(const Context& ctx, const SceneShader& scene, const RenderSet
     : impl_(std::make_unique<Impl>(ctx, scene, settings, std::move(field))) {}
 Renderer::~Renderer() = default;
 RenderResult Renderer::render() { return impl_->render(); }
+
+void Renderer::record_frame(vk::CommandBuffer cb, const CameraSetup& camera) {
+  impl_->settings.camera = camera;
+  gpu::RenderParams p = impl_->params();
+  p.control.y = QT_FLAG_SHADE | QT_FLAG_NORMALS;
+  impl_->record_tiles(cb, p, nullptr);
+}
+
+const Image& Renderer::color_image() const { return *impl_->color; }
 
 }  // namespace qtrace::engine

@@ -101,6 +101,11 @@ class Renderer {
 
   RenderResult render();
 
+  // Interactive use (qtrace view): records one shaded frame, every tile, into colour_image() with
+  // the given camera. No readback, no timing.
+  void record_frame(vk::CommandBuffer cb, const CameraSetup& camera);
+  const class Image& color_image() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -18,10 +18,12 @@ std::string quote(const std::string& s) {
 }
 }  // namespace
 
-CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env) {
+CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env,
+                     const std::vector<std::string>& prefix) {
   const char* binary = QTRACE_TEST_BINARY;
   std::string cmd = "env";
   for (const auto& e : env) cmd += " " + quote(e);
+  for (const auto& p : prefix) cmd += " " + quote(p);
   cmd += " " + quote(binary);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " 2>&1 </dev/null";

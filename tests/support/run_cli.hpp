@@ -10,8 +10,10 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-// `env` entries are NAME=VALUE pairs set for this run only. Arguments are shell-quoted.
-CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env = {});
+// `env` entries are NAME=VALUE pairs set for this run only; `prefix` runs qtrace under another
+// program (e.g. {"xvfb-run", "-a"}). Arguments are shell-quoted.
+CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+                     const std::vector<std::string>& prefix = {});
 
 // A fresh empty folder under the system temp folder, for test outputs.
 std::string temp_dir(const std::string& tag);
