@@ -228,8 +228,8 @@ int run_render(const RenderOptions& o) {
     }
     if (with_truth)
       std::printf("(against the reference render: pixels whose miss/hit/unconverged status differs; |depth - reference "
-                  "depth| over the pixels both hit; its sum relative to sphere tracing's, in the spirit of the paper's "
-                  "Table 1)\n");
+                  "depth| where the reference hits and the method stopped (hit or unconverged); its sum relative to "
+                  "sphere tracing's, in the spirit of the paper's Table 1)\n");
   }
   return finish(*ctx);
 }

@@ -39,14 +39,14 @@ Accuracy compare_to_truth(const engine::RenderImages& img, const engine::RenderI
     const float* px = &img.aov[i * 4];
     const float* tx = &truth.aov[i * 4];
     a.status_differs += px[3] != tx[3];
-    if (std::uint32_t(px[3]) == engine::kStatusHit && std::uint32_t(tx[3]) == engine::kStatusHit) {
+    if (std::uint32_t(px[3]) != engine::kStatusMiss && std::uint32_t(tx[3]) == engine::kStatusHit) {
       const double e = std::abs(double(px[0]) - double(tx[0]));
-      a.both_hit++;
+      a.depth_compared++;
       a.sum_depth_error += e;
       a.max_depth_error = std::max(a.max_depth_error, e);
     }
   }
-  a.mean_depth_error = a.both_hit ? a.sum_depth_error / a.both_hit : 0;
+  a.mean_depth_error = a.depth_compared ? a.sum_depth_error / a.depth_compared : 0;
   return a;
 }
 
@@ -94,7 +94,7 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
   };
   if (acc) {
     j["vs_reference"] = {{"status_differs", acc->status_differs},
-                         {"both_hit", acc->both_hit},
+                         {"depth_compared", acc->depth_compared},
                          {"sum_depth_error", acc->sum_depth_error},
                          {"mean_depth_error", acc->mean_depth_error},
                          {"max_depth_error", acc->max_depth_error},

@@ -25,8 +25,11 @@ RayCounts count_rays(const engine::RenderImages& images);
 // A render against the ground truth (the reference method's render of the same view).
 struct Accuracy {
   std::uint64_t status_differs = 0;  // pixels whose status (miss / hit / unconverged) differs from the truth's
-  std::uint64_t both_hit = 0;        // pixels both hit
-  double sum_depth_error = 0;        // sum of |t - t_truth| over the pixels both hit
+  // Depth error: over the pixels the truth hits and the method stopped on (hit, or ran out of
+  // iterations there: an unconverged ray's error is how far short it stopped, the error the paper's
+  // Table 1 measures), |t - t_truth|.
+  std::uint64_t depth_compared = 0;
+  double sum_depth_error = 0;
   double mean_depth_error = 0, max_depth_error = 0;
 };
 Accuracy compare_to_truth(const engine::RenderImages& images, const engine::RenderImages& truth);

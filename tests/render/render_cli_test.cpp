@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -111,7 +112,8 @@ TEST(RenderCli, SeveralMethodsPrintATableAndSuffixOutputs) {
       EXPECT_EQ(stats["vs_reference"]["status_differs"], 0);
       EXPECT_EQ(stats["vs_reference"]["max_depth_error"], 0.0);
     }
-    EXPECT_LE(stats["vs_reference"]["both_hit"].get<std::uint64_t>(), stats["rays"]["hits"].get<std::uint64_t>());
+    EXPECT_LE(stats["vs_reference"]["depth_compared"].get<std::uint64_t>(),
+              stats["rays"]["hits"].get<std::uint64_t>() + stats["rays"]["unconverged"].get<std::uint64_t>());
   }
 }
 
@@ -221,6 +223,55 @@ TEST(RenderCli, EmitGlslPrintsTheSceneAndItsCompileCost) {
   ASSERT_EQ(s.exit_code, 0) << s.output;
   EXPECT_TRUE(contains(s.output, "glslang")) << s.output;
   EXPECT_TRUE(contains(s.output, "pipeline creation")) << s.output;
+}
+
+}  // namespace
+}  // namespace qtrace
+
+namespace qtrace {
+namespace {
+
+TEST(BenchCli, RowsForEveryMethodAndLimitWithAccuracy) {
+  const auto dir = test::temp_dir("bench");
+  auto r = run_qtrace({"bench", kScenes + "/spheres.json", "--iterations", "4,32", "--size", "48x36", "--repeat", "2",
+                       "--field-res", "8", "--field-rays", "64", "--csv", dir + "/b.csv", "--json", dir + "/b.json",
+                       "--markdown", dir + "/b.md"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "| scene | prims | iterations | method |")) << r.output;
+  std::ifstream csv(dir + "/b.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 2 * 5);  // header + 2 limits x 5 methods
+  std::ifstream in(dir + "/b.json");
+  auto rows = nlohmann::json::parse(in);
+  ASSERT_EQ(rows.size(), 10u);
+  std::map<std::pair<int, std::string>, nlohmann::json> by;
+  for (const auto& row : rows) by[{row["iterations"].get<int>(), row["method"].get<std::string>()}] = row;
+  auto at = [&](int limit, const std::string& method) { return by[{limit, method}]; };
+  for (int limit : {4, 32}) {
+    EXPECT_DOUBLE_EQ(at(limit, "sphere")["vs_reference"]["depth_error_sum_vs_sphere"].get<double>(), 1.0);
+    EXPECT_EQ(at(limit, "quadric-field")["mean_sdf_evaluations"].get<double>(), 0.0);
+    EXPECT_GT(at(limit, "quadric")["field_build_ms"].get<double>(), 0.0);
+  }
+  // More iterations: fewer unconverged rays, and no larger error.
+  for (const char* m : {"sphere", "relaxed", "enhanced", "quadric"}) {
+    SCOPED_TRACE(m);
+    EXPECT_LE(at(32, m)["unconverged"].get<int>(), at(4, m)["unconverged"].get<int>());
+    EXPECT_LE(at(32, m)["vs_reference"]["mean_depth_error_rel_size"].get<double>(),
+              at(4, m)["vs_reference"]["mean_depth_error_rel_size"].get<double>() * 1.0001);
+  }
+  EXPECT_GT(at(4, "sphere")["unconverged"].get<int>(), 0);  // 4 iterations cannot converge everywhere
+}
+
+TEST(BenchCli, BadOptionsAreExit2) {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"bench", kScenes + "/spheres.json", "--methods", "reference"},
+           {"bench", kScenes + "/spheres.json", "--iterations", "0"},
+           {"bench", kScenes + "/spheres.json", "--iterations", "8,x"},
+           {"bench", kScenes + "/missing.json"}}) {
+    auto r = run_qtrace(args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+  }
 }
 
 }  // namespace

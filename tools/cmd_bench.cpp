@@ -1,0 +1,200 @@
+// `qtrace bench SCENE...`: every method at every iteration limit on every scene, timed on the GPU and
+// compared with the ground truth, as one table (terminal, markdown) and machine-readable rows (CSV,
+// JSON). Per scene the reference is rendered once and the quadric field built once.
+#include <cstdio>
+#include <sstream>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "glsl_emitter.hpp"
+#include "output_file.hpp"
+#include "render_stats.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+
+namespace qtrace::cli {
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> scenes;
+  std::string methods = "sphere,relaxed,enhanced,quadric,quadric-field", iterations = "16,32,64", size = "320x240";
+  int repeat = 5;
+  std::string csv, json, markdown;
+  engine::FieldSettings field;
+  EngineOptions engine;
+};
+
+std::vector<int> parse_int_list(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      int v = std::stoi(item, &used);
+      if (used != item.size() || v < 1 || v > 1'000'000) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw UsageError(option + ": '" + item + "' is not an iteration limit in 1..1000000");
+    }
+  }
+  if (out.empty()) throw UsageError(option + ": empty list");
+  return out;
+}
+
+struct Row {
+  std::string scene;
+  int primitives;
+  engine::Method method;
+  int iterations;
+  engine::RenderResult result;
+  RayCounts counts;
+  Accuracy accuracy;
+  double rel_error_vs_sphere = -1;  // sum of depth errors / sphere tracing's at the same limit
+};
+
+int run_bench(const BenchOptions& o) {
+  std::vector<engine::Method> methods;
+  {
+    std::stringstream in(o.methods == "all" ? "sphere,relaxed,enhanced,quadric,quadric-field" : o.methods);
+    std::string name;
+    while (std::getline(in, name, ',')) {
+      auto m = engine::parse_method(name);
+      if (!m || *m == engine::Method::reference)
+        throw UsageError("--methods: '" + name + "' is not a method to benchmark (the reference is the ground truth)");
+      methods.push_back(*m);
+    }
+  }
+  const auto limits = parse_int_list(o.iterations, "--iterations");
+  const Size2 size = parse_size(o.size, "--size");
+  if (o.repeat < 1 || o.repeat > 1000) throw UsageError("--repeat: must be in 1..1000");
+  for (const auto* path : {&o.csv, &o.json, &o.markdown})
+    if (!path->empty()) io::check_output_path(*path);
+  std::vector<scene::Scene> scenes;
+  for (const auto& f : o.scenes) scenes.push_back(scene::load_scene(f));  // every input error before GPU work
+
+  auto ctx = make_context(o.engine);
+  std::vector<Row> rows;
+  for (std::size_t si = 0; si < scenes.size(); ++si) {
+    const auto& sc = scenes[si];
+    const engine::SceneShader shader{scene::emit_glsl(sc), {sc.bounds.lo.x, sc.bounds.lo.y, sc.bounds.lo.z},
+                                     {sc.bounds.hi.x, sc.bounds.hi.y, sc.bounds.hi.z}};
+    const auto cam = scene::camera_or_default(sc);
+    engine::RenderSettings s;
+    s.width = std::uint32_t(size.width);
+    s.height = std::uint32_t(size.height);
+    s.repeat = o.repeat;
+    s.shade = false;
+    s.field = o.field;
+    s.camera = {{cam.eye.x, cam.eye.y, cam.eye.z}, {cam.target.x, cam.target.y, cam.target.z},
+                {cam.up.x, cam.up.y, cam.up.z}, cam.fov_y_deg};
+    s.method = engine::Method::reference;
+    s.max_iterations = 1000;
+    s.repeat = 1;
+    auto truth = engine::Renderer(*ctx, shader, s).render();
+    s.repeat = o.repeat;
+    std::fprintf(stderr, "%s: ground truth rendered (%.1f ms)\n", o.scenes[si].c_str(), truth.timing.median_ms);
+    std::shared_ptr<const engine::QuadricField> field;
+    for (int limit : limits) {
+      const std::size_t first = rows.size();
+      for (auto m : methods) {
+        s.method = m;
+        s.max_iterations = std::uint32_t(limit);
+        if (engine::uses_field(m) && !field) field = std::make_shared<engine::QuadricField>(*ctx, shader, s.field);
+        auto result = engine::Renderer(*ctx, shader, s, engine::uses_field(m) ? field : nullptr).render();
+        Row row{o.scenes[si], sc.primitive_count, m, limit, std::move(result), {}, {}};
+        row.counts = count_rays(row.result.images);
+        row.accuracy = compare_to_truth(row.result.images, truth.images);
+        rows.push_back(std::move(row));
+      }
+      for (std::size_t i = first; i < rows.size(); ++i)
+        for (std::size_t j = first; j < rows.size(); ++j)
+          if (rows[j].method == engine::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
+            rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
+    }
+  }
+
+  // Output: one row per (scene, iteration limit, method).
+  const auto& info = ctx->info();
+  std::string md = fmt::format("{} / {}, Vulkan {}; {}x{}, median of {} timed frames; accuracy against the reference "
+                               "(>= 1000 iterations{})\n\n",
+                               info.name, info.driver, info.api_version, size.width, size.height, o.repeat,
+                               info.float64 ? ", float64" : "");
+  md += "| scene | prims | iterations | method | GPU ms | vs sphere | SDF evals/ray | iterations/ray | unconverged | "
+        "status != ref | mean depth err / size | depth err sum vs sphere | field build ms |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string csv = "scene,primitives,iterations,method,width,height,gpu_ms_median,gpu_ms_min,gpu_ms_max,repeat,"
+                    "mean_sdf_evaluations,mean_sdf_evaluations_in_bounds,mean_iterations,mean_iterations_in_bounds,hits,"
+                    "misses,unconverged,status_differs,mean_depth_error_rel_size,max_depth_error_rel_size,"
+                    "depth_error_sum_vs_sphere,field_build_ms,device,driver\n";
+  nlohmann::json js = nlohmann::json::array();
+  for (const auto& r : rows) {
+    double sphere_ms = 0;
+    for (const auto& q : rows)
+      if (q.scene == r.scene && q.iterations == r.iterations && q.method == engine::Method::sphere)
+        sphere_ms = q.result.timing.median_ms;
+    double diag = 0;
+    for (std::size_t si = 0; si < scenes.size(); ++si)
+      if (o.scenes[si] == r.scene) diag = scenes[si].bounds.diagonal();
+    const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
+    const std::string name(engine::method_name(r.method));
+    md += fmt::format("| {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.3g} | {} | {} |\n", r.scene,
+                      r.primitives, r.iterations, name, r.result.timing.median_ms,
+                      sphere_ms > 0 ? fmt::format("{:.2f}x", r.result.timing.median_ms / sphere_ms) : "-",
+                      r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations_in_bounds, r.counts.unconverged,
+                      r.accuracy.status_differs, r.accuracy.mean_depth_error / diag,
+                      r.rel_error_vs_sphere >= 0 ? fmt::format("{:.4f}", r.rel_error_vs_sphere) : "-",
+                      r.result.timing.field ? fmt::format("{:.0f}", field_ms) : "-");
+    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},\"{}\",\"{}\"\n",
+                       r.scene, r.primitives, r.iterations, name, size.width, size.height, r.result.timing.median_ms,
+                       r.result.timing.min_ms, r.result.timing.max_ms, o.repeat, r.counts.mean_evaluations,
+                       r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations, r.counts.mean_iterations_in_bounds,
+                       r.counts.hits, r.counts.misses, r.counts.unconverged, r.accuracy.status_differs,
+                       r.accuracy.mean_depth_error / diag, r.accuracy.max_depth_error / diag, r.rel_error_vs_sphere,
+                       field_ms, info.name, info.driver);
+    js.push_back({{"scene", r.scene}, {"primitives", r.primitives}, {"iterations", r.iterations}, {"method", name},
+                  {"width", size.width}, {"height", size.height},
+                  {"gpu_ms", {{"median", r.result.timing.median_ms}, {"min", r.result.timing.min_ms},
+                              {"max", r.result.timing.max_ms}, {"runs", r.result.timing.frame_ms}}},
+                  {"mean_sdf_evaluations", r.counts.mean_evaluations},
+                  {"mean_sdf_evaluations_in_bounds", r.counts.mean_evaluations_in_bounds},
+                  {"mean_iterations", r.counts.mean_iterations},
+                  {"mean_iterations_in_bounds", r.counts.mean_iterations_in_bounds},
+                  {"hits", r.counts.hits}, {"misses", r.counts.misses}, {"unconverged", r.counts.unconverged},
+                  {"vs_reference", {{"status_differs", r.accuracy.status_differs},
+                                    {"mean_depth_error_rel_size", r.accuracy.mean_depth_error / diag},
+                                    {"max_depth_error_rel_size", r.accuracy.max_depth_error / diag},
+                                    {"depth_error_sum_vs_sphere", r.rel_error_vs_sphere}}},
+                  {"field_build_ms", field_ms}, {"device", info.name}, {"driver", info.driver}});
+  }
+  std::fwrite(md.data(), 1, md.size(), stdout);
+  if (!o.csv.empty()) io::write_text_file(o.csv, csv);
+  if (!o.markdown.empty()) io::write_text_file(o.markdown, md);
+  if (!o.json.empty()) io::write_text_file(o.json, js.dump(2) + "\n");
+  return finish(*ctx);
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Run& run) {
+  auto o = std::make_shared<BenchOptions>();
+  auto* cmd = app.add_subcommand("bench", "Time every method at several iteration limits and compare it with the ground truth");
+  cmd->add_option("scenes", o->scenes, "scene files")->required();
+  cmd->add_option("--methods", o->methods, "comma-separated methods (or 'all'); the reference is always the ground truth")
+      ->capture_default_str();
+  cmd->add_option("--iterations", o->iterations, "comma-separated iteration limits")->capture_default_str();
+  cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
+  cmd->add_option("--repeat", o->repeat, "timed frames per measurement (the median is reported)")->capture_default_str();
+  cmd->add_option("--csv", o->csv, "write the rows as CSV");
+  cmd->add_option("--json", o->json, "write the rows as JSON");
+  cmd->add_option("--markdown", o->markdown, "write the table as markdown");
+  cmd->add_option("--field-res", o->field.resolution, "quadric field: grid points along the longest axis")->capture_default_str();
+  cmd->add_option("--field-rays", o->field.rays, "quadric field: rays per grid point")->capture_default_str();
+  add_engine_options(*cmd, o->engine);
+  cmd->callback([o, &run] { run = [o] { return run_bench(*o); }; });
+}
+
+}  // namespace qtrace::cli
