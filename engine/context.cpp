@@ -38,14 +38,13 @@ int type_rank(const std::string& type) {
 
 std::optional<std::uint32_t> compute_queue_family(const vk::raii::PhysicalDevice& pd) {
   auto families = pd.getQueueFamilyProperties();
-  // Prefer a family with compute and timestamps; a dedicated compute family first.
-  std::optional<std::uint32_t> best;
+  // The first family with compute and timestamps (on the usual drivers the universal family 0, which
+  // can also present, so `qtrace view` works with the same queue).
   for (std::uint32_t i = 0; i < families.size(); ++i) {
     const auto& f = families[i];
-    if (!(f.queueFlags & vk::QueueFlagBits::eCompute) || f.timestampValidBits == 0) continue;
-    if (!best) best = i;
+    if ((f.queueFlags & vk::QueueFlagBits::eCompute) && f.timestampValidBits > 0) return i;
   }
-  return best;
+  return std::nullopt;
 }
 
 DeviceCandidate evaluate(const vk::raii::PhysicalDevice& pd, int index, const std::vector<std::string>& device_extensions,
