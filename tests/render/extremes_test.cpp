@@ -17,12 +17,6 @@ namespace {
 
 using test::AnalyticPrimitive;
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 class Extremes : public test::GpuTest {};
 
 TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
@@ -40,13 +34,7 @@ TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
     std::vector<AnalyticPrimitive> prims = {AnalyticPrimitive::sphere(o + glm::dvec3(0, 0, 0) * s, 1.0 * s),
                                             AnalyticPrimitive::box(o + glm::dvec3(1.2, -0.3, 0.2) * s, glm::dvec3(0.8, 0.8, 0.8) * s),
                                             AnalyticPrimitive::cylinder(o + glm::dvec3(-0.9, 0.2, -0.4) * s, 1, 0.35 * s, 1.6 * s)};
-    std::string json = R"({"qtrace_scene": 1, "root": {"type": "union", "children": [)";
-    json += R"({"type":"translate","v":[)" + num(o.x) + ",0,0]" + R"(,"children":[{"type":"sphere","r":)" + num(s) + "}]},";
-    json += R"({"type":"translate","v":[)" + num(o.x + 1.2 * s) + "," + num(-0.3 * s) + "," + num(0.2 * s) +
-            R"(],"children":[{"type":"box","size":[)" + num(0.8 * s) + "," + num(0.8 * s) + "," + num(0.8 * s) + "]}]},";
-    json += R"({"type":"translate","v":[)" + num(o.x - 0.9 * s) + "," + num(0.2 * s) + "," + num(-0.4 * s) +
-            R"(],"children":[{"type":"cylinder","axis":"y","r":)" + num(0.35 * s) + R"(,"h":)" + num(1.6 * s) + "}]}]}}";
-    scene::Scene sc = scene::parse_json_scene(json, "extreme.json");
+    scene::Scene sc = scene::parse_json_scene(test::scene_json(prims), "extreme.json");
     engine::CameraSetup cam{{o.x + 3 * s, 2.5 * s, 4 * s}, {o.x, 0, 0}, {0, 1, 0}, 50};
     const auto basis = engine::camera_basis(cam);
     const glm::dvec3 eye = test::to_dvec3(basis.eye);

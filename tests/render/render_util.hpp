@@ -9,6 +9,7 @@
 
 #include "glsl_emitter.hpp"
 #include "renderer.hpp"
+#include "analytic.hpp"
 #include "scene.hpp"
 
 namespace qtrace::test {
@@ -57,6 +58,33 @@ inline std::vector<std::filesystem::path> shipped_scenes() {
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// The qtrace scene (JSON) of a union of closed-form primitives, numbers written round-trip exact.
+inline std::string json_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+inline std::string json_vec(const glm::dvec3& v) { return "[" + json_number(v.x) + "," + json_number(v.y) + "," + json_number(v.z) + "]"; }
+
+// The same primitives as a qtrace scene: a union of translated primitives.
+inline std::string scene_json(const std::vector<AnalyticPrimitive>& prims) {
+  std::string s = R"({"qtrace_scene": 1, "root": {"type": "union", "children": [)";
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    const auto& p = prims[i];
+    std::string prim;
+    switch (p.kind) {
+      case AnalyticPrimitive::Kind::sphere: prim = R"({"type":"sphere","r":)" + json_number(p.radius) + "}"; break;
+      case AnalyticPrimitive::Kind::box: prim = R"({"type":"box","size":)" + json_vec(p.size) + "}"; break;
+      case AnalyticPrimitive::Kind::cylinder:
+        prim = R"({"type":"cylinder","r":)" + json_number(p.radius) + R"(,"h":)" + json_number(p.height) + R"(,"axis":")" +
+               std::string(1, "xyz"[p.axis]) + "\"}";
+        break;
+    }
+    s += (i ? "," : "") + std::string(R"({"type":"translate","v":)") + json_vec(p.center) + R"(,"children":[)" + prim + "]}";
+  }
+  return s + "]}}";
 }
 
 }  // namespace qtrace::test

@@ -25,32 +25,6 @@ namespace {
 
 using test::AnalyticPrimitive;
 
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string vec(const glm::dvec3& v) { return "[" + number(v.x) + "," + number(v.y) + "," + number(v.z) + "]"; }
-
-// The same primitives as a qtrace scene: a union of translated primitives.
-std::string scene_json(const std::vector<AnalyticPrimitive>& prims) {
-  std::string s = R"({"qtrace_scene": 1, "root": {"type": "union", "children": [)";
-  for (std::size_t i = 0; i < prims.size(); ++i) {
-    const auto& p = prims[i];
-    std::string prim;
-    switch (p.kind) {
-      case AnalyticPrimitive::Kind::sphere: prim = R"({"type":"sphere","r":)" + number(p.radius) + "}"; break;
-      case AnalyticPrimitive::Kind::box: prim = R"({"type":"box","size":)" + vec(p.size) + "}"; break;
-      case AnalyticPrimitive::Kind::cylinder:
-        prim = R"({"type":"cylinder","r":)" + number(p.radius) + R"(,"h":)" + number(p.height) + R"(,"axis":")" +
-               std::string(1, "xyz"[p.axis]) + "\"}";
-        break;
-    }
-    s += (i ? "," : "") + std::string(R"({"type":"translate","v":)") + vec(p.center) + R"(,"children":[)" + prim + "]}";
-  }
-  return s + "]}}";
-}
-
 struct Case {
   const char* name;
   std::vector<AnalyticPrimitive> prims;
@@ -114,7 +88,7 @@ TEST_F(TracerAccuracy, AgainstClosedFormIntersections) {
   constexpr int W = 128, H = 128;
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.name);
-    scene::Scene sc = scene::parse_json_scene(scene_json(c.prims), std::string(c.name) + ".json");
+    scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), std::string(c.name) + ".json");
     const double size = sc.bounds.diagonal();
     engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
     const auto basis = engine::camera_basis(cam);
@@ -146,7 +120,7 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
   constexpr int W = 512, H = 512;
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.name);
-    scene::Scene sc = scene::parse_json_scene(scene_json(c.prims), std::string(c.name) + ".json");
+    scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), std::string(c.name) + ".json");
     engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
     const auto basis = engine::camera_basis(cam);
     for (auto m : kSphereFamily) {
@@ -166,7 +140,7 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
 // The tile size is a scheduling choice only: the images must be bit-identical.
 TEST_F(TracerAccuracy, TileSizeDoesNotChangeTheResult) {
   const auto c = cases()[3];
-  scene::Scene sc = scene::parse_json_scene(scene_json(c.prims), "mixed.json");
+  scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), "mixed.json");
   engine::RenderSettings s;
   s.width = 70;
   s.height = 45;
