@@ -29,7 +29,8 @@ target_compile_options(qtrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 
 add_subdirectory(glsl)       # qtrace_shaders: the GLSL library, embedded into the binary
 add_subdirectory(scenegen)   # qtrace_scenegen: scene files -> scene tree -> GLSL + CPU reference
-add_subdirectory(engine)     # qtrace_engine: Vulkan compute, glslang, timestamps
+add_subdirectory(engine)     # qtrace_engine: the generic Vulkan layer, glslang, timestamps, window
+add_subdirectory(render)     # qtrace_render: methods, cameras, quadric field, render pass, statistics
 add_subdirectory(tools)      # qtrace executable: render, bench, view, emit-glsl
 
 if(QTRACE_BUILD_TESTS)

@@ -57,6 +57,8 @@ class Context {
 
   // Records commands with `record`, submits them, and waits for completion.
   void submit_and_wait(const std::function<void(vk::CommandBuffer)>& record) const;
+  // Waits until the device has finished all work (before resources in use are replaced).
+  void wait_idle() const { device_.waitIdle(); }
 
   std::uint32_t memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags wanted) const;
 

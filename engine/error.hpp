@@ -1,6 +1,7 @@
 #pragma once
 // Errors raised by the engine. The command-line front end maps each kind to an exit code:
-// NoDeviceError and ShaderCompileError are user-facing (exit 2), VulkanError is a failed call.
+// NoDeviceError, NoDisplayError and ShaderCompileError are user-facing (exit 2), VulkanError is a
+// failed call (exit 1).
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,12 @@ namespace qtrace::engine {
 
 // No Vulkan device qualifies (or none exists). what() lists each device and why it was rejected.
 class NoDeviceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// No display to open a window on (qtrace view).
+class NoDisplayError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -30,6 +37,12 @@ class VulkanError : public std::runtime_error {
  private:
   vk::Result result_;
 };
+
+// The one-line text of a failure for the user: Vulkan-Hpp's exceptions (vk::SystemError, thrown by
+// a failed call) say which call failed only in their text, so they get a prefix.
+inline std::string describe_failure(const std::exception& e) {
+  return (dynamic_cast<const vk::SystemError*>(&e) ? "Vulkan call failed: " : "") + std::string(e.what());
+}
 
 // Throws VulkanError unless result is eSuccess. For the few C-style calls that return a vk::Result.
 inline void check(vk::Result result, const char* call) {

@@ -10,7 +10,7 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 
-#include "embedded_shaders.hpp"
+#include "glsl/embedded_shaders.hpp"
 
 namespace qtrace::engine {
 namespace {

@@ -20,5 +20,5 @@ add_custom_command(
   VERBATIM)
 
 add_library(qtrace_shaders STATIC ${_out} embedded_shaders.hpp)
-target_include_directories(qtrace_shaders PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(qtrace_shaders PUBLIC ${PROJECT_SOURCE_DIR})
 add_library(qtrace::shaders ALIAS qtrace_shaders)

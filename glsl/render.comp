@@ -2,15 +2,11 @@
 // The render pass: one invocation per pixel of one tile; traces the camera ray with the tracer chosen
 // at compile time and writes the AOV, normal and (optionally) shaded colour images.
 //
-// Compile-time choices (defines the host passes; exactly one QT_TRACER_*):
-//   QT_TRACER_SPHERE     tracers/sphere.glsl     trace_sphere     (Hart 1996)
-//   QT_TRACER_RELAXED    tracers/relaxed.glsl    trace_relaxed    (Keinert et al. 2014, omega spec const)
-//   QT_TRACER_ENHANCED   tracers/enhanced.glsl   trace_enhanced   (Balint & Valasek 2018, omega spec const)
-//   QT_TRACER_REFERENCE  tracers/reference.glsl  trace_reference  (ground truth)
-//   QT_TRACER_QUADRIC        tracers/quadric.glsl  trace_quadric        (Balint & Kiglics 2021, configuration (i))
-//   QT_TRACER_QUADRIC_FIELD  tracers/quadric.glsl  trace_quadric_field  (configuration (ii): the field alone)
-//   QTRACE_FLOAT64       optional: the reference runs in float64 (needs shaderFloat64 and the scene's
-//                        `double sdf(dvec3)`); ignored by the other tracers.
+// The tracer is chosen at compile time: the host supplies "method.glsl", generated from the method
+// table (render/methods.def), which includes the tracer's file from glsl/tracers/ and defines QT_TRACE
+// as its entry point, TraceResult QT_TRACE(Ray, TraceParams). Other defines from the host:
+//   QT_USES_FIELD    the method reads the quadric field (built by field/build_field.comp)
+//   QTRACE_FLOAT64   the scene is also available as `double sdf(dvec3)` (the float64 ground truth)
 // Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95).
 // Inputs: RenderParams push constants and the scene, `scene_api.glsl` (float sdf(vec3),
 // vec3 sdf_color(vec3), double sdf(dvec3) under QTRACE_FLOAT64). Contract: render_interface.h.
@@ -22,41 +18,16 @@
 #include "scene_api.glsl"
 #include "tracers/common.glsl"
 
-#if defined(QT_TRACER_SPHERE)
-#include "tracers/sphere.glsl"
-#define QT_TRACE trace_sphere
-#elif defined(QT_TRACER_RELAXED)
-#include "tracers/relaxed.glsl"
-#define QT_TRACE trace_relaxed
-#elif defined(QT_TRACER_ENHANCED)
-#include "tracers/enhanced.glsl"
-#define QT_TRACE trace_enhanced
-#elif defined(QT_TRACER_REFERENCE)
-#include "tracers/reference.glsl"
-#define QT_TRACE trace_reference
-#elif defined(QT_TRACER_QUADRIC) || defined(QT_TRACER_QUADRIC_FIELD)
+#ifdef QT_USES_FIELD
 // The quadric field (built by field/build_field.comp) and its parameters.
 layout(set = 0, binding = QT_BINDING_FIELD, rgba32f) uniform readonly image3D field_image;
 layout(set = 0, binding = QT_BINDING_FIELD_PARAMS, std140) uniform FieldUniform { FieldParams field_params; };
 #define QT_FIELD_READ
 #include "field/field.glsl"
 #include "quadric/quadric.glsl"
-#include "tracers/quadric.glsl"
-#ifdef QT_TRACER_QUADRIC
-#define QT_TRACE trace_quadric
-#else
-#define QT_TRACE trace_quadric_field
-#endif
-#else
-#error "render.comp: define one of QT_TRACER_SPHERE, QT_TRACER_RELAXED, QT_TRACER_ENHANCED, QT_TRACER_REFERENCE, QT_TRACER_QUADRIC, QT_TRACER_QUADRIC_FIELD"
 #endif
 
-#if (defined(QT_TRACER_SPHERE) && \
-     (defined(QT_TRACER_RELAXED) || defined(QT_TRACER_ENHANCED) || defined(QT_TRACER_REFERENCE))) || \
-    (defined(QT_TRACER_RELAXED) && (defined(QT_TRACER_ENHANCED) || defined(QT_TRACER_REFERENCE))) || \
-    (defined(QT_TRACER_ENHANCED) && defined(QT_TRACER_REFERENCE))
-#error "render.comp: define exactly one QT_TRACER_*"
-#endif
+#include "method.glsl"
 
 layout(local_size_x = QT_RENDER_GROUP_X, local_size_y = QT_RENDER_GROUP_Y, local_size_z = 1) in;
 
@@ -133,7 +104,7 @@ void main() {
     if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
     ivec2 texel = ivec2(pixel);
 
-    // Camera ray (the exact formula of issue 4; y = 0 is the top row).
+    // Camera ray (docs/tracers.md, "Camera"; y = 0 is the top row).
     float width = float(params.image.x);
     float height = float(params.image.y);
     float tan_half_fov = params.eye.w;

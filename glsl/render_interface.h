@@ -1,7 +1,7 @@
-// The host/device contract of the render pass, written once and included by C++ and GLSL.
-// C++ includes it inside namespace qtrace::gpu with the GLSL vector types mapped to plain
-// structs (engine/gpu_types.hpp); GLSL includes it directly. Keep every member 16-byte aligned
-// (vec4/uvec4 only) so that std430 push-constant layout and the C++ layout agree.
+// The host/device contract of the render pass and of the field build, written once and included by
+// C++ and GLSL. C++ includes it inside namespace qtrace::render::gpu with the GLSL vector types
+// mapped to plain structs (render/gpu_interface.hpp); GLSL includes it directly. Keep every member
+// 16-byte aligned (vec4/uvec4 only) so that the std430/std140 layouts and the C++ layout agree.
 #ifndef QTRACE_RENDER_INTERFACE_H
 #define QTRACE_RENDER_INTERFACE_H
 
@@ -53,6 +53,12 @@ struct FieldParams {
                    // w: unused
     vec4 build;    // x: absolute hit tolerance of the build rays; y: max steps per build ray; z, w: unused
 };
+
+// Descriptor bindings (set 0) and work-group size of the field build (field/build_field.comp).
+#define QT_FIELD_BINDING_IMAGE 0   // rgba32f 3D storage image: the field, (d, n) then (d, (2 + k) n)
+#define QT_FIELD_BINDING_K_BITS 1  // storage buffer of uint: per grid point, the running min of k (ordered bits)
+#define QT_FIELD_BINDING_PARAMS 2  // uniform buffer FieldParams
+#define QT_FIELD_GROUP_SIZE 64     // invocations per work group along x, in every pass
 
 // Tracer constants, as specialization constants (constant_id).
 #define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)

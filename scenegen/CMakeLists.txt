@@ -10,7 +10,7 @@ add_library(qtrace_scenegen STATIC
   number_format.cpp number_format.hpp
   glsl_emitter.cpp glsl_emitter.hpp
   cpu_reference.cpp cpu_reference.hpp)
-# Consumers include "scenegen/scene.hpp" (preferred) or "scene.hpp".
-target_include_directories(qtrace_scenegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+# Consumers include "scenegen/scene.hpp" (path-prefixed, from the project root).
+target_include_directories(qtrace_scenegen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qtrace_scenegen PUBLIC glm::glm fmt::fmt PRIVATE qtrace_warnings)
 add_library(qtrace::scenegen ALIAS qtrace_scenegen)

@@ -2,15 +2,14 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
 # Image and file output (OpenImageIO), shared by the CLI and the tests.
 add_library(qtrace_io STATIC image_io.cpp image_io.hpp output_file.cpp output_file.hpp heatmap.cpp heatmap.hpp)
-target_include_directories(qtrace_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(qtrace_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qtrace_io PUBLIC PkgConfig::OIIO PRIVATE qtrace_warnings)
 add_library(qtrace::io ALIAS qtrace_io)
 
 add_executable(qtrace
   main.cpp commands.hpp cli_common.cpp cli_common.hpp
-  cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp cmd_view.cpp cmd_bench.cpp
-  render_stats.cpp render_stats.hpp)
+  cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp cmd_view.cpp cmd_bench.cpp)
 target_include_directories(qtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(qtrace PRIVATE qtrace::engine qtrace::scenegen qtrace::io nlohmann_json::nlohmann_json CLI11::CLI11 glfw fmt::fmt glm::glm qtrace_warnings)
+target_link_libraries(qtrace PRIVATE qtrace::render qtrace::io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt qtrace_warnings)
 target_precompile_headers(qtrace PRIVATE <vulkan/vulkan_raii.hpp>)
 install(TARGETS qtrace RUNTIME DESTINATION bin)

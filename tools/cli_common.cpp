@@ -36,13 +36,21 @@ Size2 parse_size(const std::string& text, const std::string& option) {
   return size;
 }
 
-std::array<double, 3> parse_vec3(const std::string& text, const std::string& option) {
+glm::dvec3 parse_vec3(const std::string& text, const std::string& option) {
   std::vector<std::string> parts;
   std::stringstream in(text);
   std::string part;
   while (std::getline(in, part, ',')) parts.push_back(part);
   if (parts.size() != 3) throw UsageError(option + ": expected x,y,z, got '" + text + "'");
   return {parse_number(parts[0], option), parse_number(parts[1], option), parse_number(parts[2], option)};
+}
+
+std::vector<render::Method> parse_methods(const std::string& text, const std::string& option, bool ground_truth) {
+  try {
+    return render::parse_method_list(text, ground_truth);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(option + ": " + e.what());
+  }
 }
 
 void add_engine_options(CLI::App& cmd, EngineOptions& opts) {
@@ -65,14 +73,16 @@ std::string device_line(const engine::Context& ctx) {
 
 }  // namespace qtrace::cli
 
-#include "error.hpp"
+#include "engine/error.hpp"
 #include "output_file.hpp"
-#include "scene.hpp"
+#include "render/settings.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 int exit_code_for(const std::exception& e) {
   const bool bad_input = dynamic_cast<const UsageError*>(&e) || dynamic_cast<const scene::InputError*>(&e) ||
-                         dynamic_cast<const io::OutputError*>(&e) || dynamic_cast<const engine::NoDeviceError*>(&e) ||
+                         dynamic_cast<const io::OutputError*>(&e) || dynamic_cast<const render::SettingsError*>(&e) ||
+                         dynamic_cast<const engine::NoDeviceError*>(&e) || dynamic_cast<const engine::NoDisplayError*>(&e) ||
                          dynamic_cast<const engine::ShaderCompileError*>(&e);
   return bad_input ? kExitUsage : kExitFailure;
 }

@@ -1,13 +1,15 @@
 #pragma once
 // Helpers shared by the qtrace subcommands: option parsing, engine set-up, exit codes.
-#include <array>
+#include <glm/glm.hpp>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "context.hpp"
+#include "engine/context.hpp"
+#include "render/method.hpp"
 
 namespace qtrace::cli {
 
@@ -25,7 +27,11 @@ struct Size2 { int width = 0, height = 0; };
 // "640x480" -> {640, 480}; both in [1, 16384].
 Size2 parse_size(const std::string& text, const std::string& option);
 // "1,2.5,-3" -> {1, 2.5, -3}; finite numbers only.
-std::array<double, 3> parse_vec3(const std::string& text, const std::string& option);
+glm::dvec3 parse_vec3(const std::string& text, const std::string& option);
+
+// A --method/--methods list (render/method.hpp, parse_method_list); a bad entry is a UsageError
+// that names the option. Without the ground truth, the reference is not accepted (bench).
+std::vector<render::Method> parse_methods(const std::string& text, const std::string& option, bool ground_truth = true);
 
 // Options every GPU subcommand takes.
 struct EngineOptions {

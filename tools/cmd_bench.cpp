@@ -9,21 +9,21 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "glsl_emitter.hpp"
 #include "output_file.hpp"
-#include "render_stats.hpp"
-#include "renderer.hpp"
-#include "scene.hpp"
+#include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
+#include "render/stats.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 namespace {
 
 struct BenchOptions {
   std::vector<std::string> scenes;
-  std::string methods = "sphere,relaxed,enhanced,quadric,quadric-field", iterations = "16,32,64", size = "320x240";
+  std::string methods = "all", iterations = "16,32,64", size = "320x240";
   int repeat = 5;
   std::string csv, json, markdown;
-  engine::FieldSettings field;
+  render::FieldSettings field;
   EngineOptions engine;
 };
 
@@ -48,29 +48,20 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& opti
 struct Row {
   std::string scene;
   int primitives;
-  engine::Method method;
+  render::Method method;
   int iterations;
-  engine::RenderResult result;
-  RayCounts counts;
-  Accuracy accuracy;
+  render::RenderResult result;
+  render::RayCounts counts;
+  render::Accuracy accuracy;
   double rel_error_vs_sphere = -1;  // sum of depth errors / sphere tracing's at the same limit
 };
 
 int run_bench(const BenchOptions& o) {
-  std::vector<engine::Method> methods;
-  {
-    std::stringstream in(o.methods == "all" ? "sphere,relaxed,enhanced,quadric,quadric-field" : o.methods);
-    std::string name;
-    while (std::getline(in, name, ',')) {
-      auto m = engine::parse_method(name);
-      if (!m || *m == engine::Method::reference)
-        throw UsageError("--methods: '" + name + "' is not a method to benchmark (the reference is the ground truth)");
-      methods.push_back(*m);
-    }
-  }
+  const auto methods = parse_methods(o.methods, "--methods", false);
   const auto limits = parse_int_list(o.iterations, "--iterations");
   const Size2 size = parse_size(o.size, "--size");
-  if (o.repeat < 1 || o.repeat > 1000) throw UsageError("--repeat: must be in 1..1000");
+  render::validate_repeat(o.repeat);
+  render::validate(o.field);
   for (const auto* path : {&o.csv, &o.json, &o.markdown})
     if (!path->empty()) io::check_output_path(*path);
   std::vector<scene::Scene> scenes;
@@ -80,39 +71,35 @@ int run_bench(const BenchOptions& o) {
   std::vector<Row> rows;
   for (std::size_t si = 0; si < scenes.size(); ++si) {
     const auto& sc = scenes[si];
-    const engine::SceneShader shader{scene::emit_glsl(sc), {sc.bounds.lo.x, sc.bounds.lo.y, sc.bounds.lo.z},
-                                     {sc.bounds.hi.x, sc.bounds.hi.y, sc.bounds.hi.z}};
-    const auto cam = scene::camera_or_default(sc);
-    engine::RenderSettings s;
+    const render::SceneShader shader = render::scene_shader(sc);
+    render::RenderSettings s;
     s.width = std::uint32_t(size.width);
     s.height = std::uint32_t(size.height);
-    s.repeat = o.repeat;
     s.shade = false;
     s.field = o.field;
-    s.camera = {{cam.eye.x, cam.eye.y, cam.eye.z}, {cam.target.x, cam.target.y, cam.target.z},
-                {cam.up.x, cam.up.y, cam.up.z}, cam.fov_y_deg};
-    s.method = engine::Method::reference;
+    s.camera = scene::camera_or_default(sc);
+    s.method = render::Method::reference;
     s.max_iterations = 1000;
     s.repeat = 1;
-    auto truth = engine::Renderer(*ctx, shader, s).render();
+    auto truth = render::Renderer(*ctx, shader, s).render();
     s.repeat = o.repeat;
     std::fprintf(stderr, "%s: ground truth rendered (%.1f ms)\n", o.scenes[si].c_str(), truth.timing.median_ms);
-    std::shared_ptr<const engine::QuadricField> field;
+    std::shared_ptr<const render::QuadricField> field;
     for (int limit : limits) {
       const std::size_t first = rows.size();
       for (auto m : methods) {
         s.method = m;
         s.max_iterations = std::uint32_t(limit);
-        if (engine::uses_field(m) && !field) field = std::make_shared<engine::QuadricField>(*ctx, shader, s.field);
-        auto result = engine::Renderer(*ctx, shader, s, engine::uses_field(m) ? field : nullptr).render();
+        if (render::uses_field(m) && !field) field = std::make_shared<render::QuadricField>(*ctx, shader, s.field);
+        auto result = render::Renderer(*ctx, shader, s, render::uses_field(m) ? field : nullptr).render();
         Row row{o.scenes[si], sc.primitive_count, m, limit, std::move(result), {}, {}};
-        row.counts = count_rays(row.result.images);
-        row.accuracy = compare_to_truth(row.result.images, truth.images);
+        row.counts = render::count_rays(row.result.images);
+        row.accuracy = render::compare_to_truth(row.result.images, truth.images);
         rows.push_back(std::move(row));
       }
       for (std::size_t i = first; i < rows.size(); ++i)
         for (std::size_t j = first; j < rows.size(); ++j)
-          if (rows[j].method == engine::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
+          if (rows[j].method == render::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
             rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
     }
   }
@@ -134,13 +121,13 @@ int run_bench(const BenchOptions& o) {
   for (const auto& r : rows) {
     double sphere_ms = 0;
     for (const auto& q : rows)
-      if (q.scene == r.scene && q.iterations == r.iterations && q.method == engine::Method::sphere)
+      if (q.scene == r.scene && q.iterations == r.iterations && q.method == render::Method::sphere)
         sphere_ms = q.result.timing.median_ms;
     double diag = 0;
     for (std::size_t si = 0; si < scenes.size(); ++si)
       if (o.scenes[si] == r.scene) diag = scenes[si].bounds.diagonal();
     const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
-    const std::string name(engine::method_name(r.method));
+    const std::string name(render::method_name(r.method));
     md += fmt::format("| {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.3g} | {} | {} |\n", r.scene,
                       r.primitives, r.iterations, name, r.result.timing.median_ms,
                       sphere_ms > 0 ? fmt::format("{:.2f}x", r.result.timing.median_ms / sphere_ms) : "-",
@@ -183,7 +170,9 @@ void add_bench_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<BenchOptions>();
   auto* cmd = app.add_subcommand("bench", "Time every method at several iteration limits and compare it with the ground truth");
   cmd->add_option("scenes", o->scenes, "scene files")->required();
-  cmd->add_option("--methods", o->methods, "comma-separated methods (or 'all'); the reference is always the ground truth")
+  cmd->add_option("--methods", o->methods,
+                  "comma-separated methods, or 'all'; the reference is always the ground truth. Methods:\n" +
+                      render::method_help(false))
       ->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "comma-separated iteration limits")->capture_default_str();
   cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();

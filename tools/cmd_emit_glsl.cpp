@@ -4,11 +4,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "glsl_emitter.hpp"
-#include "pipeline.hpp"
-#include "renderer.hpp"
-#include "scene.hpp"
-#include "shader_compiler.hpp"
+#include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 
@@ -27,19 +25,21 @@ void add_emit_glsl_command(CLI::App& app, Run& run) {
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] {
     run = [o] {
-      scene::Scene sc = scene::load_scene(o->scene);
-      scene::EmitStats es{};
-      std::string glsl = scene::emit_glsl(sc, &es);
+      const scene::Scene sc = scene::load_scene(o->scene);
+      const render::SceneShader shader = render::scene_shader(sc);
+      const scene::EmitStats& es = shader.emit;
       if (!o->stats) {
-        std::fwrite(glsl.data(), 1, glsl.size(), stdout);
+        std::fwrite(shader.glsl.data(), 1, shader.glsl.size(), stdout);
         return kExitOk;
       }
       auto ctx = make_context(o->engine);
-      engine::RenderSettings settings;
+      render::RenderSettings settings;
       settings.width = settings.height = 8;
-      settings.camera = {{0, 0, 1}, {0, 0, 0}, {0, 1, 0}, 45};
-      engine::Renderer renderer(*ctx, {glsl, {sc.bounds.lo.x, sc.bounds.lo.y, sc.bounds.lo.z}, {sc.bounds.hi.x, sc.bounds.hi.y, sc.bounds.hi.z}},
-                                settings);
+      settings.camera.eye = {0, 0, 1};
+      settings.camera.target = {0, 0, 0};
+      settings.camera.up = {0, 1, 0};
+      settings.camera.fov_y_deg = 45;
+      render::Renderer renderer(*ctx, shader, settings);
       auto r = renderer.render();
       std::printf("scene %s: %d primitives, %d operators\n", o->scene.c_str(), es.primitives, es.operators);
       std::printf("  GLSL generation   %10.3f ms  (%zu bytes)\n", es.milliseconds, es.bytes);

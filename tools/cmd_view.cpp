@@ -1,25 +1,21 @@
-// `qtrace view SCENE`: an interactive window (GLFW). Each frame is rendered by the compute render pass
-// and blitted to the window's swapchain. Drag with the left button to orbit, scroll to zoom, keys 1-6
-// pick the method (sphere, relaxed, enhanced, reference, quadric, quadric-field), Esc quits.
+// `qtrace view SCENE`: an interactive window. Each frame is rendered by the compute render pass and
+// shown through the window's swapchain. Drag with the left button to orbit, scroll to zoom, the
+// method keys of render/methods.def (1-6) pick the method, Esc quits.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-
-#include <vulkan/vulkan.hpp>
-// GLFW after Vulkan, so that glfwCreateWindowSurface is declared.
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
+#include <optional>
 
 #include "cli_common.hpp"
-#include "error.hpp"
 #include "commands.hpp"
-#include "glsl_emitter.hpp"
+#include "engine/window.hpp"
 #include "image_io.hpp"
-#include "presenter.hpp"
-#include "renderer.hpp"
-#include "scene.hpp"
+#include "render/camera.hpp"
+#include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 namespace {
@@ -30,139 +26,95 @@ struct ViewOptions {
   EngineOptions engine;
 };
 
-// The camera as an orbit around its target: distance, yaw and pitch, with the scene's up.
+// The camera as an orbit around its target: distance, yaw and pitch in the frame (right, up, back)
+// of the initial view.
 struct Orbit {
-  std::array<double, 3> target, up;
-  double distance, yaw, pitch, fov;
-  explicit Orbit(const engine::CameraSetup& c) : target(c.target), up(c.up), fov(c.fov_y_deg) {
-    const auto b = engine::camera_basis(c);
-    std::array<double, 3> d = {c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]};
-    distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    // Angles in the frame (right, up, back) of the initial view.
+  glm::dvec3 target, right0, up0, back0;
+  double distance, yaw = 0, pitch = 0, fov;
+  explicit Orbit(const scene::Camera& c) : target(c.target), fov(c.fov_y_deg) {
+    const auto b = render::camera_basis(c);
+    distance = glm::length(c.eye - c.target);
     right0 = b.right;
     up0 = b.up;
-    back0 = {-b.forward[0], -b.forward[1], -b.forward[2]};
-    yaw = pitch = 0;
+    back0 = -b.forward;
   }
-  engine::CameraSetup camera() const {
+  scene::Camera camera() const {
     const double cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
-    std::array<double, 3> eye;
-    for (int a = 0; a < 3; ++a)
-      eye[a] = target[a] + distance * (cp * (cy * back0[a] + sy * right0[a]) + sp * up0[a]);
-    return {eye, target, up0, fov};
+    scene::Camera c;
+    c.eye = target + distance * (cp * (cy * back0 + sy * right0) + sp * up0);
+    c.target = target;
+    c.up = up0;
+    c.fov_y_deg = fov;
+    return c;
   }
-  std::array<double, 3> right0, up0, back0;
 };
 
-struct Input {
-  double last_x = 0, last_y = 0, scroll = 0;
-  bool dragging = false;
-  int method_key = -1;
-};
+// The method whose view key is `key`, if any.
+std::optional<render::Method> method_for_key(char key) {
+  for (const auto& m : render::methods())
+    if (m.view_key == key) return m.method;
+  return std::nullopt;
+}
 
 int run_view(const ViewOptions& o) {
   const Size2 size = parse_size(o.size, "--size");
-  auto method = engine::parse_method(o.method);
-  if (!method) throw UsageError("--method: unknown method '" + o.method + "'");
+  const auto first = render::parse_method(o.method);
+  if (!first) throw UsageError("--method: unknown method '" + o.method + "' (known: " + render::method_names() + ")");
   if (!o.screenshot.empty()) {
     if (std::filesystem::path(o.screenshot).extension() != ".png") throw UsageError("--screenshot: must end in .png");
     io::check_output_path(o.screenshot);
   }
-  scene::Scene sc = scene::load_scene(o.scene);
-  const engine::SceneShader shader{scene::emit_glsl(sc), {sc.bounds.lo.x, sc.bounds.lo.y, sc.bounds.lo.z},
-                                   {sc.bounds.hi.x, sc.bounds.hi.y, sc.bounds.hi.z}};
-  const auto cam = scene::camera_or_default(sc);
+  const scene::Scene sc = scene::load_scene(o.scene);
+  const render::SceneShader shader = render::scene_shader(sc);
+  render::RenderSettings settings;
+  settings.width = std::uint32_t(size.width);
+  settings.height = std::uint32_t(size.height);
+  settings.max_iterations = std::uint32_t(o.iterations);
+  settings.camera = scene::camera_or_default(sc);
+  settings.method = *first;
+  render::validate(settings);
 
-  if (!glfwInit()) throw UsageError("qtrace view needs a display (is DISPLAY set? headless: xvfb-run qtrace view ...)");
-  struct GlfwGuard {
-    ~GlfwGuard() { glfwTerminate(); }
-  } guard;
-  if (!glfwVulkanSupported()) throw engine::NoDeviceError("GLFW found no Vulkan loader with surface support");
-  std::uint32_t n = 0;
-  const char** names = glfwGetRequiredInstanceExtensions(&n);
+  const engine::WindowSystem windows;
   engine::ContextOptions copts;
   copts.validation = o.engine.validation;
   if (o.engine.device >= 0) copts.device_index = o.engine.device;
-  for (std::uint32_t i = 0; i < n; ++i) copts.instance_extensions.emplace_back(names[i]);
-  copts.device_extensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
-  engine::Context ctx(copts);
+  const engine::Context ctx(windows.context_options(copts));
+  engine::Window window(windows, ctx, settings.width, settings.height, "qtrace");
+  Orbit orbit(settings.camera);
+  auto renderer = std::make_unique<render::Renderer>(ctx, shader, settings);
 
-  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
-  GLFWwindow* window = glfwCreateWindow(size.width, size.height, "qtrace", nullptr, nullptr);
-  if (!window) throw UsageError("could not open a window");
-  VkSurfaceKHR surface = VK_NULL_HANDLE;
-  if (glfwCreateWindowSurface(*ctx.instance(), window, nullptr, &surface) != VK_SUCCESS)
-    throw engine::NoDeviceError("could not create a Vulkan surface for the window");
-  int code = kExitOk;
-  {
-    engine::Presenter presenter(ctx, surface, std::uint32_t(size.width), std::uint32_t(size.height));
-    engine::RenderSettings settings;
-    settings.width = std::uint32_t(size.width);
-    settings.height = std::uint32_t(size.height);
-    settings.max_iterations = std::uint32_t(o.iterations);
-    settings.camera = {{cam.eye.x, cam.eye.y, cam.eye.z}, {cam.target.x, cam.target.y, cam.target.z},
-                       {cam.up.x, cam.up.y, cam.up.z}, cam.fov_y_deg};
-    settings.method = *method;
-    Orbit orbit(settings.camera);
-    auto renderer = std::make_unique<engine::Renderer>(ctx, shader, settings);
-
-    Input input;
-    glfwSetWindowUserPointer(window, &input);
-    glfwSetScrollCallback(window, [](GLFWwindow* w, double, double dy) {
-      static_cast<Input*>(glfwGetWindowUserPointer(w))->scroll += dy;
-    });
-    glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
-      if (action != GLFW_PRESS) return;
-      if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
-      if (key >= GLFW_KEY_1 && key <= GLFW_KEY_6) static_cast<Input*>(glfwGetWindowUserPointer(w))->method_key = key - GLFW_KEY_1;
-    });
-
-    int frame = 0;
-    auto last = std::chrono::steady_clock::now();
-    while (!glfwWindowShouldClose(window) && (o.frames <= 0 || frame < o.frames)) {
-      glfwPollEvents();
-      double x, y;
-      glfwGetCursorPos(window, &x, &y);
-      const bool down = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-      if (down && input.dragging) {
-        orbit.yaw -= (x - input.last_x) * 0.01;
-        orbit.pitch = std::clamp(orbit.pitch + (y - input.last_y) * 0.01, -1.5, 1.5);
-      }
-      input.dragging = down;
-      input.last_x = x, input.last_y = y;
-      if (input.scroll != 0) {
-        orbit.distance *= std::pow(0.9, input.scroll);
-        input.scroll = 0;
-      }
-      if (input.method_key >= 0) {
-        settings.method = engine::all_methods()[std::size_t(input.method_key)];
-        input.method_key = -1;
-        ctx.device().waitIdle();
-        renderer = std::make_unique<engine::Renderer>(ctx, shader, settings);
-      }
-      const auto camera = orbit.camera();
-      presenter.present(renderer->color_image(), [&](vk::CommandBuffer cb) { renderer->record_frame(cb, camera); });
-      ++frame;
-      const auto now = std::chrono::steady_clock::now();
-      const double ms = std::chrono::duration<double, std::milli>(now - last).count();
-      last = now;
-      const std::string title = "qtrace - " + std::string(engine::method_name(settings.method)) + " - " +
-                                std::to_string(int(ms)) + " ms/frame (keys 1-6: method, drag: orbit, scroll: zoom)";
-      glfwSetWindowTitle(window, title.c_str());
+  int frame = 0;
+  bool dragging = false;
+  double last_x = 0, last_y = 0;
+  auto last = std::chrono::steady_clock::now();
+  while (!window.should_close() && (o.frames <= 0 || frame < o.frames)) {
+    const engine::WindowInput in = window.poll();
+    if (in.left_button && dragging) {
+      orbit.yaw -= (in.cursor_x - last_x) * 0.01;
+      orbit.pitch = std::clamp(orbit.pitch + (in.cursor_y - last_y) * 0.01, -1.5, 1.5);
     }
-    ctx.device().waitIdle();
-    if (!o.screenshot.empty()) {
-      auto bytes = renderer->color_image().download();
-      std::vector<std::uint8_t> rgba(bytes.size());
-      std::memcpy(rgba.data(), bytes.data(), bytes.size());
-      io::write_png_rgba8(o.screenshot, size.width, size.height, rgba);
-      std::printf("wrote %s after %d frames\n", o.screenshot.c_str(), frame);
+    dragging = in.left_button;
+    last_x = in.cursor_x, last_y = in.cursor_y;
+    if (in.scroll != 0) orbit.distance *= std::pow(0.9, in.scroll);
+    if (const auto m = method_for_key(in.key)) {
+      settings.method = *m;
+      ctx.wait_idle();
+      renderer = std::make_unique<render::Renderer>(ctx, shader, settings);
     }
-    code = finish(ctx);
+    renderer->show(window, orbit.camera());
+    ++frame;
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    window.set_title("qtrace - " + std::string(render::method_name(settings.method)) + " - " + std::to_string(int(ms)) +
+                     " ms/frame (keys: method, drag: orbit, scroll: zoom)");
   }
-  glfwDestroyWindow(window);
-  return code;
+  ctx.wait_idle();
+  if (!o.screenshot.empty()) {
+    io::write_png_rgba8(o.screenshot, size.width, size.height, renderer->download_color());
+    std::printf("wrote %s after %d frames\n", o.screenshot.c_str(), frame);
+  }
+  return finish(ctx);
 }
 
 }  // namespace
@@ -171,7 +123,9 @@ void add_view_command(CLI::App& app, Run& run) {
   auto o = std::make_shared<ViewOptions>();
   auto* cmd = app.add_subcommand("view", "Open a window and render a scene interactively (GLFW)");
   cmd->add_option("scene", o->scene, "scene file (.json, .csg, .scad)")->required();
-  cmd->add_option("--method", o->method, "starting method (keys 1-6 switch)")->capture_default_str();
+  std::string keys;
+  for (const auto& m : render::methods()) keys += std::string(keys.empty() ? "" : ", ") + m.view_key + " " + std::string(m.name);
+  cmd->add_option("--method", o->method, "starting method (keys switch: " + keys + ")")->capture_default_str();
   cmd->add_option("--size", o->size, "window size WxH")->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "iteration limit per ray")->capture_default_str();
   cmd->add_option("--frames", o->frames, "quit after this many frames (0: run until closed)");

@@ -4,10 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include <vulkan/vulkan.hpp>
-
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "engine/error.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -38,8 +37,7 @@ int main(int argc, char** argv) {
   try {
     return run ? run() : cli::kExitUsage;
   } catch (const std::exception& e) {
-    const bool vulkan = dynamic_cast<const vk::SystemError*>(&e) != nullptr;
-    std::fprintf(stderr, "qtrace: %s%s\n", vulkan ? "Vulkan call failed: " : "", e.what());
+    std::fprintf(stderr, "qtrace: %s\n", engine::describe_failure(e).c_str());
     return cli::exit_code_for(e);
   }
 }

@@ -19,11 +19,11 @@
 #include "scene_api.glsl"
 #include "quadric/quadric.glsl"
 
-layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
+layout(local_size_x = QT_FIELD_GROUP_SIZE, local_size_y = 1, local_size_z = 1) in;
 
-layout(set = 0, binding = 0, rgba32f) uniform image3D field_image;
-layout(set = 0, binding = 1, std430) buffer KBits { uint k_bits[]; };
-layout(set = 0, binding = 2, std140) uniform FieldUniform { FieldParams field_params; };
+layout(set = 0, binding = QT_FIELD_BINDING_IMAGE, rgba32f) uniform image3D field_image;
+layout(set = 0, binding = QT_FIELD_BINDING_K_BITS, std430) buffer KBits { uint k_bits[]; };
+layout(set = 0, binding = QT_FIELD_BINDING_PARAMS, std140) uniform FieldUniform { FieldParams field_params; };
 
 #include "field/field.glsl"
 

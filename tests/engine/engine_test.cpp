@@ -6,12 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include "buffer.hpp"
+#include "engine/buffer.hpp"
 #include "gpu_fixture.hpp"
-#include "image.hpp"
-#include "pipeline.hpp"
-#include "shader_compiler.hpp"
-#include "timestamps.hpp"
+#include "engine/image.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/shader_compiler.hpp"
+#include "engine/timestamps.hpp"
 
 namespace qtrace {
 namespace {

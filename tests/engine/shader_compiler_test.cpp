@@ -1,7 +1,7 @@
 // glslang through the engine's own compiler: includes, failures with file and line, defines, cache.
 #include <gtest/gtest.h>
 
-#include "shader_compiler.hpp"
+#include "engine/shader_compiler.hpp"
 
 namespace qtrace {
 namespace {

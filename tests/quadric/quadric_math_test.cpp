@@ -27,11 +27,11 @@
 #include <glm/glm.hpp>
 #include <gtest/gtest.h>
 
-#include "buffer.hpp"
-#include "context.hpp"
+#include "engine/buffer.hpp"
+#include "engine/context.hpp"
 #include "gpu_fixture.hpp"
-#include "pipeline.hpp"
-#include "shader_compiler.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/shader_compiler.hpp"
 
 namespace qtrace {
 namespace {

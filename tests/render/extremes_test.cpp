@@ -35,18 +35,18 @@ TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
                                             AnalyticPrimitive::box(o + glm::dvec3(1.2, -0.3, 0.2) * s, glm::dvec3(0.8, 0.8, 0.8) * s),
                                             AnalyticPrimitive::cylinder(o + glm::dvec3(-0.9, 0.2, -0.4) * s, 1, 0.35 * s, 1.6 * s)};
     scene::Scene sc = scene::parse_json_scene(test::scene_json(prims), "extreme.json");
-    engine::CameraSetup cam{{o.x + 3 * s, 2.5 * s, 4 * s}, {o.x, 0, 0}, {0, 1, 0}, 50};
-    const auto basis = engine::camera_basis(cam);
-    const glm::dvec3 eye = test::to_dvec3(basis.eye);
+    scene::Camera cam{{o.x + 3 * s, 2.5 * s, 4 * s}, {o.x, 0, 0}, {0, 1, 0}, 50};
+    const auto basis = render::camera_basis(cam);
+    const glm::dvec3 eye = basis.eye;
     std::printf("  %-8g %-13g |", c.scale, c.offset);
     for (int variant = 0; variant < 5; ++variant) {
-      const engine::Method m = variant < 3 ? std::array{engine::Method::sphere, engine::Method::relaxed,
-                                                        engine::Method::enhanced}[variant]
-                                           : engine::Method::quadric;
+      const render::Method m = variant < 3 ? std::array{render::Method::sphere, render::Method::relaxed,
+                                                        render::Method::enhanced}[variant]
+                                           : render::Method::quadric;
       const bool distance_unit = variant == 4;
-      const std::string name = variant == 3 ? "quadric(world)" : variant == 4 ? "quadric(distance)" : std::string(engine::method_name(m));
+      const std::string name = variant == 3 ? "quadric(world)" : variant == 4 ? "quadric(distance)" : std::string(render::method_name(m));
       SCOPED_TRACE(std::to_string(s) + " " + std::to_string(c.offset) + " " + name);
-      engine::RenderSettings rs;
+      render::RenderSettings rs;
       rs.method = m;
       rs.width = W;
       rs.height = H;
@@ -56,18 +56,18 @@ TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
       rs.field.resolution = 16;
       rs.field.rays = 400;
       rs.field.distance_unit = distance_unit;
-      auto r = engine::Renderer(ctx(), test::shader_for(sc), rs).render();
+      auto r = render::Renderer(ctx(), render::scene_shader(sc), rs).render();
       int agree = 0, unconverged = 0;
       for (int i = 0; i < W * H; ++i) {
-        const float* px = &r.images.aov[i * 4];
-        const glm::dvec3 d = test::pixel_ray(basis, i % W, i / W, W, H);
+        const render::AovPixel px = r.images.aov_at(std::size_t(i));
+        const glm::dvec3 d = render::pixel_ray(basis, i % W, i / W, W, H);
         const auto exact = test::intersect(prims, eye, d);
-        const auto st = std::uint32_t(px[3]);
-        unconverged += st == engine::kStatusUnconverged;
-        const bool hit = st == engine::kStatusHit;
+        const auto st = px.status;
+        unconverged += st == render::kStatusUnconverged;
+        const bool hit = st == render::kStatusHit;
         // Cone-consistent: a hit must stop within eps(t) of the surface (with the float32 rounding of
         // the far scene: 4 ULP of the coordinates), a miss must be a miss of the closed form.
-        const double t = px[0];
+        const double t = px.depth;
         const double slack = 4 * 1.2e-7 * (glm::length(eye) + t);
         const bool ok = hit ? std::abs(test::signed_distance(prims, eye + t * d)) <= t * r.pixel_radius * 1.001 + slack
                             : !exact.hit;
@@ -75,7 +75,7 @@ TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
       }
       const double pct = 100.0 * agree / (W * H);
       std::printf(" %s %.2f %d |", name.c_str(), pct, unconverged);
-      if (m == engine::Method::quadric) {
+      if (m == render::Method::quadric) {
         // The sampled quadrics may step over an edge seen between two of the 400 rays (docs/tracers.md).
         EXPECT_GE(pct, 99.5);
         if (distance_unit) distance_unit_pct.push_back(pct);

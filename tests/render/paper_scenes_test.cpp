@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cpu_reference.hpp"
+#include "scenegen/cpu_reference.hpp"
 #include "gpu_fixture.hpp"
 #include "render_util.hpp"
 
@@ -23,27 +23,27 @@ TEST_F(PaperScenes, RelaxedAndEnhancedTakeFewerIterationsAndNeverFalselyHit) {
     const auto start = std::chrono::steady_clock::now();
     const std::string file = "model" + std::to_string(model) + ".json";
     auto sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" / file);
-    const auto cam = test::camera_setup(scene::camera_or_default(sc));
-    const auto basis = engine::camera_basis(cam);
-    const glm::dvec3 eye = test::to_dvec3(basis.eye);
-    auto truth = test::render(ctx(), sc, engine::Method::reference, W, H, 1000, cam);
+    const auto cam = scene::camera_or_default(sc);
+    const auto basis = render::camera_basis(cam);
+    const glm::dvec3 eye = basis.eye;
+    auto truth = test::render(ctx(), sc, render::Method::reference, W, H, 1000, cam);
     const double truth_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     double mean_it[3] = {}, mean_ev[3] = {};
-    const engine::Method methods[3] = {engine::Method::sphere, engine::Method::relaxed, engine::Method::enhanced};
+    const render::Method methods[3] = {render::Method::sphere, render::Method::relaxed, render::Method::enhanced};
     for (int k = 0; k < 3; ++k) {
-      SCOPED_TRACE(std::string(engine::method_name(methods[k])));
+      SCOPED_TRACE(std::string(render::method_name(methods[k])));
       auto r = test::render(ctx(), sc, methods[k], W, H, kIterations, cam);
       int false_hits_outside_cone = 0;
       for (std::uint32_t i = 0; i < W * H; ++i) {
-        const float* px = &r.images.aov[i * 4];
-        mean_it[k] += px[1] / (W * H);
-        mean_ev[k] += px[2] / (W * H);
-        const bool hit = std::uint32_t(px[3]) == engine::kStatusHit;
-        const bool truth_miss = std::uint32_t(truth.images.aov[i * 4 + 3]) == engine::kStatusMiss;
+        const render::AovPixel px = r.images.aov_at(i);
+        mean_it[k] += px.iterations / (W * H);
+        mean_ev[k] += px.evaluations / (W * H);
+        const bool hit = px.status == render::kStatusHit;
+        const bool truth_miss = truth.images.aov_at(i).status == render::kStatusMiss;
         if (hit && truth_miss) {
-          const glm::dvec3 d = test::pixel_ray(basis, int(i % W), int(i / W), int(W), int(H));
-          const double t = px[0];
+          const glm::dvec3 d = render::pixel_ray(basis, int(i % W), int(i / W), int(W), int(H));
+          const double t = px.depth;
           if (std::abs(scene::sdf(sc, eye + t * d)) > 1.001 * t * r.pixel_radius) false_hits_outside_cone++;
         }
       }

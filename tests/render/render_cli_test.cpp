@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "image_io.hpp"
+#include "tools/image_io.hpp"
 #include "run_cli.hpp"
 
 namespace qtrace {

@@ -7,26 +7,18 @@
 
 #include <glm/glm.hpp>
 
-#include "glsl_emitter.hpp"
-#include "renderer.hpp"
 #include "analytic.hpp"
-#include "scene.hpp"
+#include "render/camera.hpp"
+#include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::test {
 
-inline engine::SceneShader shader_for(const scene::Scene& sc) {
-  return {scene::emit_glsl(sc), {sc.bounds.lo.x, sc.bounds.lo.y, sc.bounds.lo.z},
-          {sc.bounds.hi.x, sc.bounds.hi.y, sc.bounds.hi.z}};
-}
-
-inline engine::CameraSetup camera_setup(const scene::Camera& c) {
-  return {{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {c.up.x, c.up.y, c.up.z}, c.fov_y_deg};
-}
-
-inline engine::RenderResult render(const engine::Context& ctx, const scene::Scene& sc, engine::Method method,
+inline render::RenderResult render(const engine::Context& ctx, const scene::Scene& sc, render::Method method,
                                    std::uint32_t width, std::uint32_t height, std::uint32_t iterations,
-                                   const engine::CameraSetup& camera, const engine::FieldSettings& field = {}) {
-  engine::RenderSettings s;
+                                   const scene::Camera& camera, const render::FieldSettings& field = {}) {
+  render::RenderSettings s;
   s.method = method;
   s.width = width;
   s.height = height;
@@ -35,19 +27,9 @@ inline engine::RenderResult render(const engine::Context& ctx, const scene::Scen
   s.shade = false;
   s.repeat = 1;
   s.field = field;
-  engine::Renderer renderer(ctx, shader_for(sc), s);
+  render::Renderer renderer(ctx, render::scene_shader(sc), s);
   return renderer.render();
 }
-
-// The documented camera ray of pixel (x, y), in double precision.
-inline glm::dvec3 pixel_ray(const engine::CameraBasis& b, int x, int y, int W, int H) {
-  auto v = [](const std::array<double, 3>& a) { return glm::dvec3(a[0], a[1], a[2]); };
-  const double sx = (2.0 * (x + 0.5) / W - 1.0) * b.tan_half_fov * double(W) / H;
-  const double sy = (1.0 - 2.0 * (y + 0.5) / H) * b.tan_half_fov;
-  return glm::normalize(v(b.forward) + sx * v(b.right) + sy * v(b.up));
-}
-
-inline glm::dvec3 to_dvec3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 // Every shipped scene file (scenes/**/*.json and *.csg), sorted.
 inline std::vector<std::filesystem::path> shipped_scenes() {

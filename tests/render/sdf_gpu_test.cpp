@@ -6,12 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include "buffer.hpp"
-#include "cpu_reference.hpp"
+#include "engine/buffer.hpp"
+#include "scenegen/cpu_reference.hpp"
 #include "gpu_fixture.hpp"
-#include "pipeline.hpp"
+#include "engine/pipeline.hpp"
 #include "render_util.hpp"
-#include "shader_compiler.hpp"
+#include "engine/shader_compiler.hpp"
 
 namespace qtrace {
 namespace {

@@ -44,8 +44,8 @@ std::vector<Case> cases() {
 class TracerAccuracy : public test::GpuTest {};
 
 // The methods that trace the exact SDF alone (the quadric methods have their own tests).
-const engine::Method kSphereFamily[] = {engine::Method::sphere, engine::Method::relaxed, engine::Method::enhanced,
-                                        engine::Method::reference};
+const render::Method kSphereFamily[] = {render::Method::sphere, render::Method::relaxed, render::Method::enhanced,
+                                        render::Method::reference};
 
 struct Comparison {
   int pixels = 0, agree = 0, false_hits = 0, false_misses = 0, cone_violations = 0, unconverged = 0, both_hit = 0;
@@ -53,26 +53,26 @@ struct Comparison {
   double worst_surface = 0;      // |closed-form sdf at the stopping point| / eps(t)
 };
 
-Comparison compare(const Case& c, const engine::RenderResult& r, const engine::CameraBasis& basis, int W, int H) {
+Comparison compare(const Case& c, const render::RenderResult& r, const render::CameraBasis& basis, int W, int H) {
   Comparison out;
-  const glm::dvec3 eye = test::to_dvec3(basis.eye);
+  const glm::dvec3 eye = basis.eye;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      const float* px = &r.images.aov[(std::size_t(y) * W + x) * 4];
-      const glm::dvec3 d = test::pixel_ray(basis, x, y, W, H);
+      const render::AovPixel px = r.images.aov_at(std::size_t(y) * W + x);
+      const glm::dvec3 d = render::pixel_ray(basis, x, y, W, H);
       const auto exact = test::intersect(c.prims, eye, d);
-      const auto status = std::uint32_t(px[3]);
-      const bool hit = status == engine::kStatusHit;
+      const auto status = px.status;
+      const bool hit = status == render::kStatusHit;
       out.pixels++;
-      out.unconverged += status == engine::kStatusUnconverged;
-      const double t = px[0];
+      out.unconverged += status == render::kStatusUnconverged;
+      const double t = px.depth;
       const double eps = t * r.pixel_radius;
       if (hit == exact.hit) out.agree++;
       if (hit && !exact.hit) {
         out.false_hits++;
         if (std::abs(test::signed_distance(c.prims, eye + t * d)) > eps * 1.001) out.cone_violations++;
       }
-      if (!hit && exact.hit && status == engine::kStatusMiss) out.false_misses++;
+      if (!hit && exact.hit && status == render::kStatusMiss) out.false_misses++;
       if (hit && exact.hit) {
         out.both_hit++;
         out.worst_depth = std::max(out.worst_depth, std::abs(t - exact.t));
@@ -90,17 +90,17 @@ TEST_F(TracerAccuracy, AgainstClosedFormIntersections) {
     SCOPED_TRACE(c.name);
     scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), std::string(c.name) + ".json");
     const double size = sc.bounds.diagonal();
-    engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
-    const auto basis = engine::camera_basis(cam);
+    scene::Camera cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
+    const auto basis = render::camera_basis(cam);
     for (auto m : kSphereFamily) {
-      SCOPED_TRACE(std::string(engine::method_name(m)));
-      const bool ref = m == engine::Method::reference;
+      SCOPED_TRACE(std::string(render::method_name(m)));
+      const bool ref = m == render::Method::reference;
       auto r = test::render(ctx(), sc, m, W, H, ref ? 1000 : 256, cam);
       auto cmp = compare(c, r, basis, W, H);
       const double agree = 100.0 * cmp.agree / cmp.pixels;
       std::printf("  %-9s %-9s hit/miss agreement %7.3f %% (false hits %d, false misses %d, unconverged %d), "
                   "worst |dt| %.2e (%.2e of size), worst |sdf|/eps %.3f\n",
-                  c.name, std::string(engine::method_name(m)).c_str(), agree, cmp.false_hits, cmp.false_misses,
+                  c.name, std::string(render::method_name(m)).c_str(), agree, cmp.false_hits, cmp.false_misses,
                   cmp.unconverged, cmp.worst_depth, cmp.worst_depth / size, cmp.worst_surface);
       if (ref) {
         EXPECT_GE(agree, 99.9);
@@ -121,15 +121,15 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.name);
     scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), std::string(c.name) + ".json");
-    engine::CameraSetup cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
-    const auto basis = engine::camera_basis(cam);
+    scene::Camera cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
+    const auto basis = render::camera_basis(cam);
     for (auto m : kSphereFamily) {
-      SCOPED_TRACE(std::string(engine::method_name(m)));
-      const bool ref = m == engine::Method::reference;
+      SCOPED_TRACE(std::string(render::method_name(m)));
+      const bool ref = m == render::Method::reference;
       auto cmp = compare(c, test::render(ctx(), sc, m, W, H, ref ? 1000 : 256, cam), basis, W, H);
       const double agree = 100.0 * cmp.agree / cmp.pixels;
       std::printf("  %-9s %-9s 512x512 strict hit/miss agreement %7.3f %%\n", c.name,
-                  std::string(engine::method_name(m)).c_str(), agree);
+                  std::string(render::method_name(m)).c_str(), agree);
       EXPECT_GE(agree, ref ? 99.9 : 99.5);
       EXPECT_EQ(cmp.false_misses, 0);
       EXPECT_EQ(cmp.cone_violations, 0);
@@ -141,16 +141,16 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
 TEST_F(TracerAccuracy, TileSizeDoesNotChangeTheResult) {
   const auto c = cases()[3];
   scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), "mixed.json");
-  engine::RenderSettings s;
+  render::RenderSettings s;
   s.width = 70;
   s.height = 45;
   s.camera = {{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
-  for (auto m : {engine::Method::sphere, engine::Method::enhanced}) {
+  for (auto m : {render::Method::sphere, render::Method::enhanced}) {
     s.method = m;
     s.tile = 512;
-    auto whole = engine::Renderer(ctx(), test::shader_for(sc), s).render();
+    auto whole = render::Renderer(ctx(), render::scene_shader(sc), s).render();
     s.tile = 16;
-    auto tiled = engine::Renderer(ctx(), test::shader_for(sc), s).render();
+    auto tiled = render::Renderer(ctx(), render::scene_shader(sc), s).render();
     EXPECT_EQ(whole.images.aov, tiled.images.aov);
     EXPECT_EQ(whole.images.normal, tiled.images.normal);
     EXPECT_EQ(whole.images.color, tiled.images.color);

@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
-#include "error.hpp"
+#include "engine/error.hpp"
 #include "scenegen/cpu_reference.hpp"
 #include "scenegen/glsl_emitter.hpp"
 #include "scenegen/scene.hpp"
-#include "shader_compiler.hpp"
+#include "engine/shader_compiler.hpp"
 #include "test_util.hpp"
 
 namespace qtrace::scenegen_test {

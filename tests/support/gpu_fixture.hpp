@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "context.hpp"
+#include "engine/context.hpp"
 
 namespace qtrace::test {
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "image_io.hpp"
+#include "tools/image_io.hpp"
 #include "run_cli.hpp"
 
 namespace qtrace {

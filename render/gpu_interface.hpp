@@ -3,13 +3,13 @@
 // plain structs of the same size and alignment.
 #include <cstdint>
 
-namespace qtrace::engine::gpu {
+namespace qtrace::render::gpu {
 
 struct vec4 { float x, y, z, w; };
 struct uvec4 { std::uint32_t x, y, z, w; };
-#include "render_interface.h"
+#include "glsl/render_interface.h"
 
 static_assert(sizeof(RenderParams) == 128, "RenderParams must match the std430 push-constant block");
 static_assert(sizeof(FieldParams) == 64, "FieldParams must match the std140 uniform block");
 
-}  // namespace qtrace::engine::gpu
+}  // namespace qtrace::render::gpu

@@ -4,27 +4,25 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "gpu_interface.hpp"
-#include "pipeline.hpp"
-#include "renderer.hpp"
-#include "shader_compiler.hpp"
-#include "timestamps.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/shader_compiler.hpp"
+#include "engine/timestamps.hpp"
+#include "render/gpu_interface.hpp"
 
-namespace qtrace::engine {
+namespace qtrace::render {
 
-FieldLayout field_layout(const std::array<double, 3>& lo, const std::array<double, 3>& hi, std::uint32_t resolution) {
+FieldLayout field_layout(const scene::Aabb& box, std::uint32_t resolution) {
   if (resolution < 2) throw std::invalid_argument("field resolution must be at least 2");
-  double longest = 0;
-  for (int a = 0; a < 3; ++a) longest = std::max(longest, hi[a] - lo[a]);
+  const glm::dvec3 size = box.size();
+  const double longest = std::max({size.x, size.y, size.z});
   if (!(longest > 0)) throw std::invalid_argument("field: empty bounding box");
   // `resolution` points along the longest axis, two of them (one cell each side) outside the box.
   FieldLayout l;
   l.cell = longest / double(resolution - 2 > 0 ? resolution - 2 : 1);
   for (int a = 0; a < 3; ++a) {
-    const double size = hi[a] - lo[a];
-    l.res[a] = std::max<std::uint32_t>(2, std::uint32_t(std::ceil(size / l.cell - 1e-9)) + 2);
+    l.res[a] = std::max<std::uint32_t>(2, std::uint32_t(std::ceil(size[a] / l.cell - 1e-9)) + 2);
     const double span = l.res[a] * l.cell;
-    l.lo[a] = 0.5 * (lo[a] + hi[a]) - 0.5 * span;
+    l.lo[a] = 0.5 * (box.lo[a] + box.hi[a]) - 0.5 * span;
   }
   return l;
 }
@@ -33,26 +31,28 @@ namespace {
 
 gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
   gpu::FieldParams p{};
-  p.lo = {float(l.lo[0]), float(l.lo[1]), float(l.lo[2]), float(l.cell)};
-  p.res = {l.res[0], l.res[1], l.res[2], s.rays};
+  p.lo = {float(l.lo.x), float(l.lo.y), float(l.lo.z), float(l.cell)};
+  p.res = {l.res.x, l.res.y, l.res.z, s.rays};
   p.tuning = {s.k_margin, s.distance_unit ? 1.0f : 0.0f, s.phase1_threshold, 0};
   p.build = {float(s.hit_tolerance * l.cell), float(s.build_steps), 0, 0};
   return p;
 }
 
-}  // namespace
-
-struct QuadricField::Passes {
-  std::unique_ptr<ComputePipeline> init, rays, finish;
+struct Passes {
+  std::unique_ptr<engine::ComputePipeline> init, rays, finish;
 };
 
-QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const FieldSettings& settings)
-    : ctx_(ctx), settings_(settings), layout_(field_layout(scene.lo, scene.hi, settings.resolution)) {
+}  // namespace
+
+QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings)
+    : settings_(settings), layout_(field_layout(scene.bounds, settings.resolution)) {
+  using namespace engine;
   if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
   // Compile the three passes.
   PipelineDesc desc;
-  desc.bindings = {{0, vk::DescriptorType::eStorageImage}, {1, vk::DescriptorType::eStorageBuffer},
-                   {2, vk::DescriptorType::eUniformBuffer}};
+  desc.bindings = {{QT_FIELD_BINDING_IMAGE, vk::DescriptorType::eStorageImage},
+                   {QT_FIELD_BINDING_K_BITS, vk::DescriptorType::eStorageBuffer},
+                   {QT_FIELD_BINDING_PARAMS, vk::DescriptorType::eUniformBuffer}};
   Passes passes;
   auto make = [&](const char* define) {
     CompileStats cs;
@@ -66,7 +66,7 @@ QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const F
   passes.rays = make("QT_FIELD_PASS_RAYS");
   passes.finish = make("QT_FIELD_PASS_FINISH");
 
-  image_ = std::make_unique<Image>(ctx, ImageDesc{layout_.res[0], layout_.res[1], layout_.res[2],
+  image_ = std::make_unique<Image>(ctx, ImageDesc{layout_.res.x, layout_.res.y, layout_.res.z,
                                                   vk::Format::eR32G32B32A32Sfloat, false, true});
   stats_.bytes = image_->byte_size();
   Buffer k_bits(ctx, layout_.points() * 4, vk::BufferUsageFlagBits::eStorageBuffer, MemoryKind::device_local);
@@ -76,7 +76,7 @@ QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const F
   // A warm-up on a 1-point grid with one ray JITs the three pipelines (lavapipe compiles at the first
   // dispatch), so the timed build below measures the build alone.
   FieldLayout tiny = layout_;
-  tiny.res = {1, 1, 1};
+  tiny.res = glm::uvec3(1);
   FieldSettings one = settings;
   one.rays = 1;
   Image warm_image(ctx, ImageDesc{1, 1, 1, vk::Format::eR32G32B32A32Sfloat, false, true});
@@ -90,19 +90,20 @@ QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const F
   TimestampQueries stamps(ctx, 2);
   auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const FieldLayout& l, std::uint32_t rays) {
     for (auto* p : {passes.init.get(), passes.rays.get(), passes.finish.get()}) {
-      p->set_storage_image(0, img);
-      p->set_storage_buffer(1, bits);
-      p->set_uniform_buffer(2, ubo);
+      p->set_storage_image(QT_FIELD_BINDING_IMAGE, img);
+      p->set_storage_buffer(QT_FIELD_BINDING_K_BITS, bits);
+      p->set_uniform_buffer(QT_FIELD_BINDING_PARAMS, ubo);
     }
     const auto points = std::uint32_t(l.points());
+    constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
     ctx.submit_and_wait([&](vk::CommandBuffer cb) {
       stamps.reset(cb);
       stamps.stamp(cb, 0);
-      passes.init->dispatch(cb, (points + 63) / 64, 1, 1);
+      passes.init->dispatch(cb, (points + G - 1) / G, 1, 1);
       compute_barrier(cb);
-      passes.rays->dispatch(cb, (rays + 63) / 64, l.res[0] * l.res[1], l.res[2]);
+      passes.rays->dispatch(cb, (rays + G - 1) / G, l.res.x * l.res.y, l.res.z);
       compute_barrier(cb);
-      passes.finish->dispatch(cb, (points + 63) / 64, 1, 1);
+      passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1);
       compute_barrier(cb);
       stamps.stamp(cb, 1);
     });
@@ -114,4 +115,4 @@ QuadricField::QuadricField(const Context& ctx, const SceneShader& scene, const F
 
 QuadricField::~QuadricField() = default;
 
-}  // namespace qtrace::engine
+}  // namespace qtrace::render

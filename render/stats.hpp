@@ -5,9 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "renderer.hpp"
+#include "render/images.hpp"
+#include "scenegen/scene.hpp"
+#include "render/renderer.hpp"
+#include "render/settings.hpp"
 
-namespace qtrace::cli {
+namespace qtrace::render {
 
 struct RayCounts {
   std::uint64_t rays = 0, hits = 0, misses = 0, unconverged = 0;
@@ -20,7 +23,7 @@ struct RayCounts {
 };
 
 // Over every pixel of the image (rays that miss the bounding box count with 0 iterations).
-RayCounts count_rays(const engine::RenderImages& images);
+RayCounts count_rays(const RenderImages& images);
 
 // A render against the ground truth (the reference method's render of the same view).
 struct Accuracy {
@@ -31,8 +34,23 @@ struct Accuracy {
   std::uint64_t depth_compared = 0;
   double sum_depth_error = 0;
   double mean_depth_error = 0, max_depth_error = 0;
+  // Classification: the method hits where the truth misses (false hits) and the reverse (false
+  // misses). With the scene's geometry given, a false hit whose stopping point lies within the
+  // cone tolerance eps(t) = t * pixel_radius of the surface (CPU SDF, double precision) is counted as
+  // in the band: the termination rule accepts it by design; the others are errors.
+  std::uint64_t false_hits = 0, false_hits_in_band = 0, false_misses = 0;
+  // Over the pixels both hit: |t - t_truth|.
+  std::uint64_t both_hit = 0;
+  double mean_hit_depth_error = 0, max_hit_depth_error = 0;
 };
-Accuracy compare_to_truth(const engine::RenderImages& images, const engine::RenderImages& truth);
+
+// What a false hit is checked against: the scene and the view of both renders.
+struct TruthGeometry {
+  const scene::Scene& scene;
+  scene::Camera camera;
+};
+
+Accuracy compare_to_truth(const RenderImages& images, const RenderImages& truth, const TruthGeometry* geometry = nullptr);
 
 struct StatsContext {
   std::string scene_file, scene_name, device, driver, api_version;
@@ -43,8 +61,8 @@ struct StatsContext {
 
 // `accuracy` (when the ground truth was rendered too) adds a "vs_reference" section; depth errors
 // are given absolute and relative to `scene_size`.
-std::string stats_json(const StatsContext& context, const engine::RenderSettings& settings,
-                       const engine::RenderResult& result, const RayCounts& counts,
+std::string stats_json(const StatsContext& context, const RenderSettings& settings,
+                       const RenderResult& result, const RayCounts& counts,
                        const Accuracy* accuracy = nullptr, double scene_size = 1);
 
-}  // namespace qtrace::cli
+}  // namespace qtrace::render

@@ -1,28 +1,35 @@
-#include "render_stats.hpp"
+#include "stats.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
-namespace qtrace::cli {
+#include "render/camera.hpp"
+#include "scenegen/cpu_reference.hpp"
 
-RayCounts count_rays(const engine::RenderImages& images) {
+namespace qtrace::render {
+namespace {
+std::array<double, 3> xyz(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+}  // namespace
+
+RayCounts count_rays(const RenderImages& images) {
   RayCounts c;
-  const std::size_t n = std::size_t(images.width) * images.height;
+  const std::size_t n = images.pixels();
   double iterations = 0, evaluations = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const float* px = &images.aov[i * 4];
-    const auto status = static_cast<std::uint32_t>(px[3]);
-    c.hits += status == engine::kStatusHit;
-    c.misses += status == engine::kStatusMiss;
-    c.unconverged += status == engine::kStatusUnconverged;
-    iterations += px[1];
-    evaluations += px[2];
+    const AovPixel px = images.aov_at(i);
+    c.hits += px.status == kStatusHit;
+    c.misses += px.status == kStatusMiss;
+    c.unconverged += px.status == kStatusUnconverged;
+    iterations += px.iterations;
+    evaluations += px.evaluations;
     // A ray that misses the bounding box does no work and misses; every other ray entered it.
-    c.rays_in_bounds += px[1] > 0 || px[2] > 0 || status != engine::kStatusMiss;
-    c.max_iterations = std::max(c.max_iterations, double(px[1]));
-    c.max_evaluations = std::max(c.max_evaluations, double(px[2]));
+    c.rays_in_bounds += px.iterations > 0 || px.evaluations > 0 || px.status != kStatusMiss;
+    c.max_iterations = std::max(c.max_iterations, double(px.iterations));
+    c.max_evaluations = std::max(c.max_evaluations, double(px.evaluations));
   }
   c.rays = n;
   c.mean_iterations = n ? iterations / n : 0;
@@ -32,35 +39,54 @@ RayCounts count_rays(const engine::RenderImages& images) {
   return c;
 }
 
-Accuracy compare_to_truth(const engine::RenderImages& img, const engine::RenderImages& truth) {
+Accuracy compare_to_truth(const RenderImages& img, const RenderImages& truth, const TruthGeometry* geometry) {
   Accuracy a;
-  const std::size_t n = std::size_t(img.width) * img.height;
+  const std::size_t n = img.pixels();
+  std::optional<CameraBasis> basis;
+  if (geometry) basis = camera_basis(geometry->camera);
+  const double pixel_radius = basis ? basis->tan_half_fov / img.height : 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const float* px = &img.aov[i * 4];
-    const float* tx = &truth.aov[i * 4];
-    a.status_differs += px[3] != tx[3];
-    if (std::uint32_t(px[3]) != engine::kStatusMiss && std::uint32_t(tx[3]) == engine::kStatusHit) {
-      const double e = std::abs(double(px[0]) - double(tx[0]));
+    const AovPixel px = img.aov_at(i), tx = truth.aov_at(i);
+    a.status_differs += px.status != tx.status;
+    if (px.status != kStatusMiss && tx.status == kStatusHit) {
+      const double e = std::abs(double(px.depth) - double(tx.depth));
       a.depth_compared++;
       a.sum_depth_error += e;
       a.max_depth_error = std::max(a.max_depth_error, e);
     }
+    if (px.status == kStatusHit && tx.status == kStatusMiss) {
+      a.false_hits++;
+      if (basis) {
+        const int x = int(i % img.width), y = int(i / img.width);
+        const glm::dvec3 p = basis->eye + double(px.depth) * pixel_ray(*basis, x, y, int(img.width), int(img.height));
+        // 0.1 % for the float32 ray the GPU traced.
+        a.false_hits_in_band += std::abs(scene::sdf(geometry->scene, p)) <= 1.001 * px.depth * pixel_radius;
+      }
+    }
+    a.false_misses += px.status == kStatusMiss && tx.status == kStatusHit;
+    if (px.status == kStatusHit && tx.status == kStatusHit) {
+      const double e = std::abs(double(px.depth) - double(tx.depth));
+      a.both_hit++;
+      a.mean_hit_depth_error += e;
+      a.max_hit_depth_error = std::max(a.max_hit_depth_error, e);
+    }
   }
   a.mean_depth_error = a.depth_compared ? a.sum_depth_error / a.depth_compared : 0;
+  if (a.both_hit) a.mean_hit_depth_error /= double(a.both_hit);
   return a;
 }
 
-std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s, const engine::RenderResult& r,
+std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const RenderResult& r,
                        const RayCounts& c, const Accuracy* acc, double size) {
   using nlohmann::json;
   const auto& cam = s.camera;
   json j = {
       {"qtrace_stats", 1},
-      {"method", std::string(engine::method_name(s.method))},
+      {"method", std::string(method_name(s.method))},
       {"scene", {{"file", ctx.scene_file}, {"name", ctx.scene_name}, {"primitives", ctx.primitives}}},
       {"device", {{"name", ctx.device}, {"driver", ctx.driver}, {"vulkan", ctx.api_version}}},
       {"image", {{"width", s.width}, {"height", s.height}, {"tile", s.tile}}},
-      {"camera", {{"eye", cam.eye}, {"target", cam.target}, {"up", cam.up}, {"fov_y", cam.fov_y_deg}}},
+      {"camera", {{"eye", xyz(cam.eye)}, {"target", xyz(cam.target)}, {"up", xyz(cam.up)}, {"fov_y", cam.fov_y_deg}}},
       {"iteration_limit", s.max_iterations},
       {"precision", r.float64 ? "float64" : "float32"},
       {"pixel_radius", r.pixel_radius},
@@ -104,12 +130,12 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
   if (r.field) {
     const auto& f = *r.field;
     const auto& fs = *r.timing.field;
-    j["field"] = {{"resolution", {f.res[0], f.res[1], f.res[2]}},
+    j["field"] = {{"resolution", {f.res.x, f.res.y, f.res.z}},
                   {"cell", f.cell},
-                  {"lo", f.lo},
+                  {"lo", xyz(f.lo)},
                   {"rays_per_point", s.field.rays},
                   {"k_margin", s.field.k_margin},
-                  {"unit", s.field.distance_unit ? "distance" : "world"},
+                  {"unit", field_unit_name(s.field.distance_unit)},
                   {"phase1_threshold_cells", s.field.phase1_threshold},
                   {"bytes", fs.bytes},
                   {"build_gpu_ms", fs.gpu_ms},
@@ -119,4 +145,4 @@ std::string stats_json(const StatsContext& ctx, const engine::RenderSettings& s,
   return j.dump(2) + "\n";
 }
 
-}  // namespace qtrace::cli
+}  // namespace qtrace::render

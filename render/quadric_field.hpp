@@ -1,0 +1,58 @@
+#pragma once
+// The quadric field of paper Sec. 5, built on the GPU by glsl/field/build_field.comp: a grid of
+// cubic cells over the scene's bounding box; per grid point the SDF value and an unbounding quadric
+// (docs/quadric-math.md).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/buffer.hpp"
+#include "engine/context.hpp"
+#include "engine/image.hpp"
+#include "render/scene_shader.hpp"
+#include "render/settings.hpp"
+
+namespace qtrace::render {
+
+// Grid geometry: cubic cells of edge `cell`; `res` grid points per axis at the cell centres; the box
+// [lo, lo + res * cell] holds the scene's bounding box with at least one cell to spare on each side.
+struct FieldLayout {
+  glm::dvec3 lo{0.0};
+  double cell = 0;
+  glm::uvec3 res{0};
+  std::size_t points() const { return std::size_t(res.x) * res.y * res.z; }
+};
+FieldLayout field_layout(const scene::Aabb& scene_box, std::uint32_t resolution);
+
+struct FieldBuildStats {
+  double gpu_ms = 0;             // the three passes, timed after a warm-up on a 1-point grid (no JIT inside)
+  double glslang_ms = 0;         // the three passes' GLSL -> SPIR-V
+  double pipeline_ms = 0;        // their vkCreateComputePipelines
+  std::size_t bytes = 0;         // size of the field image
+};
+
+class QuadricField {
+ public:
+  QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings);
+  ~QuadricField();
+
+  const FieldLayout& layout() const { return layout_; }
+  const FieldSettings& settings() const { return settings_; }
+  const FieldBuildStats& stats() const { return stats_; }
+  const engine::Image& image() const { return *image_; }
+  const engine::Buffer& params() const { return *params_; }
+
+  // rgba32f texels (d, (2 + k) n), x fastest: for tests and diagnostics.
+  std::vector<float> download() const { return image_->download_as<float>(); }
+
+ private:
+  FieldSettings settings_;
+  FieldLayout layout_;
+  FieldBuildStats stats_;
+  std::unique_ptr<engine::Image> image_;
+  std::unique_ptr<engine::Buffer> params_;
+};
+
+}  // namespace qtrace::render

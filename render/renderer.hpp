@@ -1,0 +1,66 @@
+#pragma once
+// The render pass: compiles glsl/render.comp with a generated scene and a tracer, dispatches it in
+// tiles, times it with timestamp queries and reads back the per-pixel outputs.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/context.hpp"
+#include "render/images.hpp"
+#include "render/quadric_field.hpp"
+#include "render/scene_shader.hpp"
+#include "render/settings.hpp"
+
+namespace qtrace::engine {
+class Window;
+}
+
+namespace qtrace::render {
+
+struct RenderTiming {
+  double glslang_ms = 0;             // GLSL -> SPIR-V (0 when the SPIR-V cache had it)
+  bool glslang_cached = false;
+  std::size_t spirv_words = 0;
+  double pipeline_ms = 0;            // vkCreateComputePipelines
+  double first_dispatch_ms = 0;      // GPU time of the warm-up frame: trace + normals + shading (+ lavapipe's JIT)
+  std::vector<double> frame_ms;      // GPU time of each timed frame, tracing only (sum over its tiles)
+  double median_ms = 0, min_ms = 0, max_ms = 0;
+  std::optional<FieldBuildStats> field;  // quadric methods: the field's build
+};
+
+struct RenderResult {
+  RenderImages images;
+  RenderTiming timing;
+  bool float64 = false;              // the tracer evaluated the SDF in float64
+  float pixel_radius = 0;            // tan(fov_y / 2) / H: the cone tolerance per unit of t
+  std::optional<FieldLayout> field;  // quadric methods: the grid
+};
+
+class Renderer {
+ public:
+  // The quadric methods use `field` when given (one field serves several renders of a scene),
+  // else they build their own from settings.field.
+  Renderer(const engine::Context& ctx, const SceneShader& scene, const RenderSettings& settings,
+           std::shared_ptr<const QuadricField> field = nullptr);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const RenderSettings& settings() const;
+
+  // One warm-up frame that writes every output, then `repeat` timed frames that trace only.
+  RenderResult render();
+
+  // Interactive use (qtrace view): renders one shaded frame with `camera` and shows it in the
+  // window. No readback, no timing.
+  void show(engine::Window& window, const scene::Camera& camera);
+  // The shaded colour image of the last frame (RGBA8, row 0 at the top).
+  std::vector<std::uint8_t> download_color() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace qtrace::render

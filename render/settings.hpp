@@ -1,0 +1,54 @@
+#pragma once
+// What a render is asked to do, and the checks every front end shares (render, bench, view): a
+// bad value is a SettingsError whose message names the command-line option, since the options
+// are the public form of these settings (docs/getting-started.md).
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "render/method.hpp"
+#include "scenegen/scene.hpp"
+
+namespace qtrace::render {
+
+class SettingsError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// The quadric field of the quadric methods (paper Sec. 5; docs/quadric-math.md).
+struct FieldSettings {
+  std::uint32_t resolution = 16;      // --field-res: grid points along the box's longest axis (the paper: 16)
+  std::uint32_t rays = 4900;          // --field-rays: rays per grid point (the paper: 70 x 70)
+  float k_margin = 0.02f;             // --field-margin: k is lowered by this after the min over the rays
+  bool distance_unit = false;         // --field-unit: quadric length unit, false = world (paper), true = stored distance
+  float phase1_threshold = 0.25f;     // --field-threshold: phase 1 ends at steps shorter than this many cells
+  std::uint32_t build_steps = 256;    // sphere-tracing steps per build ray
+  float hit_tolerance = 1e-3f;        // build rays stop this close to the surface, in cells
+};
+
+// --field-unit's values: "world" or "distance".
+bool parse_field_unit(const std::string& text);
+const char* field_unit_name(bool distance_unit);
+
+struct RenderSettings {
+  Method method = Method::sphere;
+  std::uint32_t width = 640, height = 480;
+  std::uint32_t max_iterations = 64;  // --iterations
+  scene::Camera camera;
+  bool shade = true;                  // write the shaded colour image (else normals and the AOV only)
+  std::uint32_t tile = 512;           // --tile: tile edge in pixels; one dispatch per tile
+  int repeat = 1;                     // --repeat: timed frames after one warm-up
+  float relax_omega = 1.6f;           // relaxed sphere tracing (Keinert et al. 2014)
+  float enhanced_omega = 0.95f;       // enhanced sphere tracing (Balint & Valasek 2018)
+  bool allow_float64 = true;          // the ground truth runs in float64 when the device has shaderFloat64
+  FieldSettings field;                // the quadric methods' field
+};
+
+// Throw SettingsError for a value outside its documented range.
+void validate(const FieldSettings& field);
+void validate_iterations(std::int64_t iterations);  // 1..1000000
+void validate_repeat(std::int64_t repeat);          // 1..1000
+void validate(const RenderSettings& settings);      // all of the above, tile, size and camera
+
+}  // namespace qtrace::render
