@@ -201,6 +201,7 @@ Context::Context(const ContextOptions& options) {
   device_info.pNext = &enabled.get<vk::PhysicalDeviceFeatures2>();
   device_ = vk::raii::Device(physical_, device_info);
   queue_ = vk::raii::Queue(device_, queue_family_, 0);
+  pipeline_cache_ = vk::raii::PipelineCache(device_, vk::PipelineCacheCreateInfo());
   command_pool_ = vk::raii::CommandPool(
       device_, vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eResetCommandBuffer, queue_family_));
 

@@ -53,6 +53,12 @@ class Context {
   vk::Queue queue() const { return *queue_; }
   std::uint32_t queue_family() const { return queue_family_; }
   const DeviceInfo& info() const { return info_; }
+  // One pipeline cache for every pipeline of the context, in memory only: a driver that caches
+  // compiled pipelines reuses them within the process (qtrace view recreates pipelines when the
+  // method changes). It is not written to disk: lavapipe's cache holds a 32-byte header and nothing
+  // else (measured with Mesa 22.3), and Mesa's own shader cache already keeps the JIT output
+  // across runs (docs/architecture.md).
+  const vk::raii::PipelineCache& pipeline_cache() const { return pipeline_cache_; }
   const std::vector<DeviceCandidate>& candidates() const { return candidates_; }
 
   // Records commands with `record`, submits them, and waits for completion.
@@ -75,6 +81,7 @@ class Context {
   vk::raii::Device device_{nullptr};
   vk::raii::Queue queue_{nullptr};
   vk::raii::CommandPool command_pool_{nullptr};
+  vk::raii::PipelineCache pipeline_cache_{nullptr};
   std::uint32_t queue_family_ = 0;
   bool validation_ = false;
   DeviceInfo info_;

@@ -42,9 +42,12 @@ ComputePipeline::ComputePipeline(const Context& ctx, std::span<const std::uint32
   vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main",
                                           entries.empty() ? nullptr : &spec);
   const auto start = std::chrono::steady_clock::now();
-  pipeline_ = vk::raii::Pipeline(dev, nullptr, vk::ComputePipelineCreateInfo({}, stage, *layout_));
+  pipeline_ = vk::raii::Pipeline(dev, ctx.pipeline_cache(), vk::ComputePipelineCreateInfo({}, stage, *layout_));
   creation_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
+  // Each pipeline owns the one descriptor set it is used with, from a pool sized for exactly that
+  // set: pipelines are created once per render (not per frame), so a shared pool with a free list
+  // would buy nothing and tie every pipeline's lifetime to one allocator.
   if (!bindings.empty()) {
     std::vector<vk::DescriptorPoolSize> sizes;
     for (const auto& [type, n] : counts) sizes.emplace_back(type, n);

@@ -37,6 +37,15 @@ std::vector<std::uint8_t> as_rgba8(const std::vector<std::byte>& bytes) {
 
 }  // namespace
 
+engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field) {
+  engine::CompileRequest request;
+  request.entry_file = "render.comp";
+  if (with_field) request.defines.emplace_back("QT_USES_FIELD", "1");
+  if (float64) request.defines.emplace_back("QTRACE_FLOAT64", "1");
+  request.virtual_files = {{"scene.glsl", scene.glsl}, {"method.glsl", method_glsl(method)}};
+  return request;
+}
+
 struct Renderer::Impl {
   const engine::Context& ctx;
   RenderSettings settings;
@@ -60,13 +69,8 @@ struct Renderer::Impl {
       timing.field = field->stats();
     }
 
-    CompileRequest request;
-    request.entry_file = "render.comp";
-    if (field) request.defines.emplace_back("QT_USES_FIELD", "1");
-    if (float64) request.defines.emplace_back("QTRACE_FLOAT64", "1");
-    request.virtual_files = {{"scene.glsl", scene.glsl}, {"method.glsl", method_glsl(settings.method)}};
     CompileStats stats;
-    auto spirv = compile_compute(request, &stats);
+    auto spirv = compile_compute(render_pass_source(scene, settings.method, float64, field != nullptr), &stats);
     timing.glslang_ms = stats.milliseconds;
     timing.glslang_cached = stats.cache_hit;
     timing.spirv_words = stats.spirv_words;

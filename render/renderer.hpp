@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/context.hpp"
+#include "engine/shader_compiler.hpp"
 #include "render/images.hpp"
 #include "render/quadric_field.hpp"
 #include "render/scene_shader.hpp"
@@ -36,6 +37,11 @@ struct RenderResult {
   float pixel_radius = 0;            // tan(fov_y / 2) / H: the cone tolerance per unit of t
   std::optional<FieldLayout> field;  // quadric methods: the grid
 };
+
+// The GLSL of the render pass for `method` on `scene`: glsl/render.comp with the generated scene.glsl
+// and method.glsl, the quadric field's declarations (with_field; the methods that use the field need
+// them) and the float64 scene (float64). Tests compile every variant without a GPU.
+engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field);
 
 class Renderer {
  public:

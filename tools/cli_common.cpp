@@ -53,6 +53,16 @@ std::vector<render::Method> parse_methods(const std::string& text, const std::st
   }
 }
 
+render::RenderSettings scene_settings(const scene::Scene& scene, Size2 size, int iterations) {
+  render::validate_iterations(iterations);
+  render::RenderSettings s;
+  s.width = std::uint32_t(size.width);
+  s.height = std::uint32_t(size.height);
+  s.max_iterations = std::uint32_t(iterations);
+  s.camera = scene::camera_or_default(scene);
+  return s;
+}
+
 void add_engine_options(CLI::App& cmd, EngineOptions& opts) {
   cmd.add_option("--device", opts.device, "Vulkan device index (see `qtrace devices`); default: QTRACE_DEVICE or the best GPU, else lavapipe")
       ->check(CLI::NonNegativeNumber);

@@ -10,6 +10,8 @@
 
 #include "engine/context.hpp"
 #include "render/method.hpp"
+#include "render/settings.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 
@@ -32,6 +34,9 @@ glm::dvec3 parse_vec3(const std::string& text, const std::string& option);
 // A --method/--methods list (render/method.hpp, parse_method_list); a bad entry is a UsageError
 // that names the option. Without the ground truth, the reference is not accepted (bench).
 std::vector<render::Method> parse_methods(const std::string& text, const std::string& option, bool ground_truth = true);
+
+// The settings of a render of `scene` at `size`: its camera (or the default one), the iteration limit.
+render::RenderSettings scene_settings(const scene::Scene& scene, Size2 size, int iterations);
 
 // Options every GPU subcommand takes.
 struct EngineOptions {

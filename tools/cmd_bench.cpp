@@ -72,14 +72,10 @@ int run_bench(const BenchOptions& o) {
   for (std::size_t si = 0; si < scenes.size(); ++si) {
     const auto& sc = scenes[si];
     const render::SceneShader shader = render::scene_shader(sc);
-    render::RenderSettings s;
-    s.width = std::uint32_t(size.width);
-    s.height = std::uint32_t(size.height);
+    render::RenderSettings s = scene_settings(sc, size, 1000);
     s.shade = false;
     s.field = o.field;
-    s.camera = scene::camera_or_default(sc);
     s.method = render::Method::reference;
-    s.max_iterations = 1000;
     s.repeat = 1;
     auto truth = render::Renderer(*ctx, shader, s).render();
     s.repeat = o.repeat;

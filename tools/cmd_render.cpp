@@ -100,13 +100,9 @@ int run_render(const RenderOptions& o) {
 
   const scene::Scene sc = scene::load_scene(o.scene);
   const render::SceneShader shader = render::scene_shader(sc);
-  render::RenderSettings settings;
-  settings.width = std::uint32_t(size.width);
-  settings.height = std::uint32_t(size.height);
-  settings.max_iterations = std::uint32_t(o.iterations);
+  render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.repeat = o.repeat;
   settings.tile = std::uint32_t(o.tile);
-  settings.camera = scene::camera_or_default(sc);
   if (!o.eye.empty()) settings.camera.eye = parse_vec3(o.eye, "--eye");
   if (!o.target.empty()) settings.camera.target = parse_vec3(o.target, "--target");
   if (!o.up.empty()) settings.camera.up = parse_vec3(o.up, "--up");

@@ -66,11 +66,7 @@ int run_view(const ViewOptions& o) {
   }
   const scene::Scene sc = scene::load_scene(o.scene);
   const render::SceneShader shader = render::scene_shader(sc);
-  render::RenderSettings settings;
-  settings.width = std::uint32_t(size.width);
-  settings.height = std::uint32_t(size.height);
-  settings.max_iterations = std::uint32_t(o.iterations);
-  settings.camera = scene::camera_or_default(sc);
+  render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.method = *first;
   render::validate(settings);
 

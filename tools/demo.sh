@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The demo: install, build, render scenes/demo.json with every method (sphere, relaxed, enhanced,
-# reference, quadric, quadric-field), print the timing table.
+# The demo: install, build, render scenes/demo.json with every method (render/methods.def), print
+# the timing table.
 # Outputs (colour, heatmap, depth, stats per method) go to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -12,7 +12,7 @@
 // d_{i+1} <= r_i + r_{i+1}; otherwise the tracer falls back to the plain step d_{i+1} = r_i and
 // re-evaluates (one extra evaluation).
 //
-// Robustness (deliberately unlike the authors' code, ../shared/notes/algorithms.md 1.4 and 4):
+// Robustness (deliberately unlike the authors' code; docs/tracers.md, "Enhanced sphere tracing"):
 //  * First step: there is no r_{-1}, d_0 (0/0 with zeros): it is the plain sphere step r_0.
 //  * Ratio clamp: the ratio is clamped to [0, QT_ENHANCED_MAX_RATIO]. Numerator and denominator are
 //    >= 0 for a 1-Lipschitz sdf, so the lower clamp only absorbs rounding and non-Lipschitz scenes;

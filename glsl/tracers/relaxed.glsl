@@ -7,8 +7,9 @@
 // their union covers the segment and no surface lies on it. Otherwise the step falls back to the plain
 // sphere step r, re-evaluated at once.
 //
-// Fall-back variant: B of ../shared/notes/algorithms.md 1.3 (the quadric paper authors' variant, e.g.
-// mkiglics/quadtrace relaxed_sphere_trace.glsl), not Keinert's listing (variant A), because
+// Fall-back variant: "variant B" of docs/tracers.md, "Relaxed sphere tracing" (the quadric paper
+// authors' variant, e.g. mkiglics/quadtrace relaxed_sphere_trace.glsl), not Keinert's listing
+// (variant A), because
 //  * it is what the quadric paper measured, so its comparisons are reproduced like for like;
 //  * relaxation stays on for the whole ray: in variant A one failure (typically when grazing a first
 //    object) turns the rest of the ray into plain sphere tracing;

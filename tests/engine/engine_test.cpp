@@ -144,7 +144,12 @@ TEST(DeviceSelection, PrefersDiscreteThenIntegratedThenCpu) {
 }
 
 TEST(DeviceSelection, HiddenDevicesGiveAMessageListingEachDevice) {
-  ::setenv("QTRACE_HIDE_DEVICES", "1", 1);
+  // Set for this test only: the guard unsets it however the test leaves (a failed ASSERT or FAIL
+  // returns early), so later tests in this process see their devices.
+  struct HideDevices {
+    HideDevices() { ::setenv("QTRACE_HIDE_DEVICES", "1", 1); }
+    ~HideDevices() { ::unsetenv("QTRACE_HIDE_DEVICES"); }
+  } hide;
   try {
     engine::Context ctx;
     FAIL() << "expected NoDeviceError";
@@ -154,7 +159,6 @@ TEST(DeviceSelection, HiddenDevicesGiveAMessageListingEachDevice) {
     EXPECT_NE(what.find("hidden by QTRACE_HIDE_DEVICES"), std::string::npos) << what;
     EXPECT_NE(what.find("[0]"), std::string::npos) << what;
   }
-  ::unsetenv("QTRACE_HIDE_DEVICES");
 }
 
 // The messenger really counts: a deliberately invalid call must be reported.

@@ -67,7 +67,7 @@ dvec3 q_of(const Case& c) { return dvec3(c.q[0], c.q[1], c.q[2]); }
 dvec3 v_of(const Case& c) { return dvec3(c.v[0], c.v[1], c.v[2]); }
 
 // ------------------------------------------------------------------------------------------------
-// Oracle (double): the definitions of notes/algorithms.md Sec. 2.1-2.2.
+// Oracle (double): the definitions of docs/quadric-math.md, sections 1 and 2.
 
 struct Local {
   double rho2, z;  // radial^2 and axial coordinate in the frame of the unit axis n

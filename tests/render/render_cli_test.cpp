@@ -2,6 +2,7 @@
 // outputs have the documented channels, and bad options or inputs give exit code 2, one clear
 // message and no output file.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -9,8 +10,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tools/image_io.hpp"
+#include "render/camera.hpp"
+#include "render/method.hpp"
+#include "render_util.hpp"
 #include "run_cli.hpp"
+#include "tools/image_io.hpp"
 
 namespace qtrace {
 namespace {
@@ -29,7 +33,8 @@ int channel(const io::FloatImage& img, const std::string& name) {
 
 TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
   const auto dir = test::temp_dir("render-stats");
-  for (const char* method : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"}) {
+  for (const auto& info : render::methods()) {
+    const std::string method(info.name);
     SCOPED_TRACE(method);
     auto r = run_qtrace({"render", kScenes + "/demo.json", "--method", method, "--size", "64x48", "--iterations", "24",
                          "--field-res", "8", "--field-rays", "64",
@@ -69,7 +74,7 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
     EXPECT_GT(stats["gpu_ms"]["median"].get<double>(), 0.0);
     EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
     EXPECT_TRUE(stats["compile_ms"].contains("pipeline"));
-    const bool quadric = std::string(method).rfind("quadric", 0) == 0;
+    const bool quadric = render::uses_field(info.method);
     EXPECT_EQ(stats.contains("field"), quadric);
     if (quadric) {
       EXPECT_EQ(stats["field"]["rays_per_point"], 64);
@@ -101,20 +106,59 @@ TEST(RenderCli, SeveralMethodsPrintATableAndSuffixOutputs) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "| method")) << r.output;
   EXPECT_TRUE(contains(r.output, "status != ref")) << r.output;
-  for (const char* m : {"sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"}) {
+  for (const auto& info : render::methods()) {
+    const std::string m(info.name);
     SCOPED_TRACE(m);
     std::ifstream in(dir + "/s-" + std::string(m) + ".json");
     ASSERT_TRUE(in.good());
     auto stats = nlohmann::json::parse(in);
-    // The ground truth was rendered too, so every method is compared with it; itself exactly.
+    // The ground truth was rendered too, so every method is compared with it.
     ASSERT_TRUE(stats.contains("vs_reference"));
-    if (std::string(m) == "reference") {
-      EXPECT_EQ(stats["vs_reference"]["status_differs"], 0);
-      EXPECT_EQ(stats["vs_reference"]["max_depth_error"], 0.0);
-    }
     EXPECT_LE(stats["vs_reference"]["depth_compared"].get<std::uint64_t>(),
               stats["rays"]["hits"].get<std::uint64_t>() + stats["rays"]["unconverged"].get<std::uint64_t>());
   }
+}
+
+// The ground truth as the command line writes it, against an independent truth: the closed-form
+// intersections of the same spheres (tests/support/analytic.hpp), pixel by pixel.
+TEST(RenderCli, ReferenceDepthMatchesTheClosedForm) {
+  const auto dir = test::temp_dir("render-reference");
+  using test::AnalyticPrimitive;
+  const std::vector<AnalyticPrimitive> prims = {
+      AnalyticPrimitive::sphere({0.0, 0.4, 0.0}, 0.5), AnalyticPrimitive::sphere({0.0, 1.1, 0.0}, 0.35),
+      AnalyticPrimitive::sphere({0.0, 1.6, 0.0}, 0.25), AnalyticPrimitive::sphere({0.09, 1.68, 0.21}, 0.035),
+      AnalyticPrimitive::sphere({-0.09, 1.68, 0.21}, 0.035), AnalyticPrimitive::sphere({0.0, 1.6, 0.25}, 0.05)};
+  {
+    std::ofstream out(dir + "/snowman.json");
+    out << test::scene_json(prims);
+  }
+  constexpr int W = 64, H = 48;
+  auto r = run_qtrace({"render", dir + "/snowman.json", "--method", "reference", "--size", "64x48", "--repeat", "1",
+                       "--eye", "2.5,2,3.5", "--target", "0,0.9,0", "--fov", "45", "--depth", dir + "/z.exr"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto z = io::read_float_image(dir + "/z.exr");
+  ASSERT_EQ(z.width, W);
+  const int cz = channel(z, "Z");
+  scene::Camera cam;
+  cam.eye = {2.5, 2, 3.5};
+  cam.target = {0, 0.9, 0};
+  cam.fov_y_deg = 45;
+  const auto basis = render::camera_basis(cam);
+  const double size = test::bounds(prims).diagonal();
+  int differ = 0, hits = 0;
+  double worst = 0;
+  for (int i = 0; i < W * H; ++i) {
+    const double t = z.data[std::size_t(i) * z.channels.size() + std::size_t(cz)];
+    const auto exact = test::intersect(prims, basis.eye, render::pixel_ray(basis, i % W, i / W, W, H));
+    differ += exact.hit != std::isfinite(t);
+    if (exact.hit && std::isfinite(t)) {
+      ++hits;
+      worst = std::max(worst, std::abs(t - exact.t) / size);
+    }
+  }
+  EXPECT_GT(hits, 150);  // the snowman covers about 7 % of the image
+  EXPECT_EQ(differ, 0);
+  EXPECT_LE(worst, 1e-5);
 }
 
 TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {

@@ -318,7 +318,7 @@ TEST(scenegenCpu, BoundsOfGrowingOperatorsAreConservative) {
 }
 
 TEST(scenegenCpu, PaperBoundsAgreeWithReadme) {
-  // scenes/paper/README.md (from /work/shared/scenes/paper): min and max of each model's box.
+  // scenes/paper/README.md: min and max of each model's box.
   struct Expected {
     const char* file;
     dvec3 lo, hi;

@@ -168,8 +168,7 @@ TEST(scenegenGlsl, Stats) {
   EXPECT_EQ(stats.bytes, glsl.size());
   EXPECT_EQ(stats.primitives, 660);
   EXPECT_EQ(stats.operators, s.operator_count);
-  EXPECT_GE(stats.milliseconds, 0.0);
-  EXPECT_LT(stats.milliseconds, 2000.0);
+  // (stats.milliseconds is a measurement: reported by `qtrace emit-glsl --stats`, not asserted.)
 }
 
 }  // namespace

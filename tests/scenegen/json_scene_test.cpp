@@ -1,5 +1,5 @@
-// The JSON scene format: valid files, defaults, and every bad-input case of issue 3, each checked
-// for its message, file:line:col and JSON path.
+// The JSON scene format: valid files, defaults, and every bad-input case of docs/scene-format.md,
+// each checked for its message, file:line:col and JSON path.
 #include <cmath>
 #include <string>
 
