@@ -43,7 +43,7 @@ bool quadric_in_empty_side(float k, vec3 n, vec3 q) {
 
 // The step, unsanitised (may be -0.0; the public function maps every non-positive result to +0.0).
 //
-// Rule (notes algorithms.md Sec. 2.3, found correct by sampling; paper eq. (4) as printed returns
+// Rule (docs/quadric-math.md section 4, checked by brute-force sampling; paper eq. (4) as printed returns
 // negative steps and overshoots when q is already in S): if q is not in E, 0. Otherwise the ray leaves
 // the open set E exactly where it first meets the closed set S, which is the smallest root t > 0 of
 // g(q + t v) = a t^2 + b t + c that lies on the sheet bounding S; no such root: +inf.
@@ -60,7 +60,7 @@ bool quadric_in_empty_side(float k, vec3 n, vec3 q) {
 float quadric_step_raw(float k, vec3 n, vec3 q, vec3 v) {
     vec3 abc = quadric_coefficients(k);
     float A = abc.x, B = abc.y, C = abc.z;
-    // Rotation-free coefficients (notes Sec. 2.3), with the perpendicular parts formed explicitly:
+    // Rotation-free coefficients (docs/quadric-math.md section 3), with the perpendicular parts formed explicitly:
     // rho^2 = |q_perp|^2, P = q.v - z0 vz = q_perp . v_perp, V = 1 - vz^2 = |v_perp|^2 (accurate when
     // v is nearly parallel to n, where 1 - vz^2 cancels).
     float z0 = dot(q, n);
@@ -85,10 +85,10 @@ float quadric_step_raw(float k, vec3 n, vec3 q, vec3 v) {
         return forward ? t0 : (t0 < 0.0 ? inf : 0.0);
     }
 
-    // Discriminant b^2 - 4ac = k^2 D without cancellation as k -> 0 (notes Sec. 6.2):
+    // Discriminant b^2 - 4ac = k^2 D without cancellation as k -> 0 (docs/quadric-math.md section 5):
     //   D = vz^2 + 4(1 - 2|k|)|M|^2 + 4k (v_perp . M) - 4k^2 L^2,
     //   M = z0 v_perp - vz q_perp = z0 v - vz q,   L = (q x v) . n.
-    // (4k(P vz - V z0) of the notes equals -4k (v_perp . M).)
+    // (With P and V of docs/quadric-math.md section 3, 4k(P vz - V z0) equals -4k (v_perp . M).)
     vec3 m = z0 * vp - vz * qp;
     float l = dot(cross(qp, vp), n);
     float d = vz * vz - 4.0 * B * dot(m, m) + 4.0 * k * dot(vp, m) - 4.0 * A * l * l;
