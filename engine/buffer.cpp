@@ -1,6 +1,9 @@
 #include "buffer.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "context.hpp"
 
@@ -46,6 +49,24 @@ std::vector<std::byte> Buffer::download() const {
   });
   std::memcpy(out.data(), staging.mapped(), size_);
   return out;
+}
+
+namespace {
+std::size_t checked_texels(const Context& ctx, std::size_t bytes, std::size_t texel_bytes) {
+  const std::size_t texels = bytes / texel_bytes;
+  if (texels > ctx.info().max_texel_buffer_elements)
+    throw std::length_error("texel buffer of " + std::to_string(texels) + " texels exceeds the device's maxTexelBufferElements (" +
+                            std::to_string(ctx.info().max_texel_buffer_elements) + ")");
+  return texels;
+}
+}  // namespace
+
+TexelBuffer::TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes)
+    : texels_(checked_texels(ctx, data.size(), texel_bytes)),
+      buffer_(ctx, std::max<std::size_t>(data.size(), texel_bytes), vk::BufferUsageFlagBits::eUniformTexelBuffer,
+              MemoryKind::device_local) {
+  if (!data.empty()) buffer_.upload(data);
+  view_ = vk::raii::BufferView(ctx.device(), vk::BufferViewCreateInfo({}, buffer_.handle(), format, 0, VK_WHOLE_SIZE));
 }
 
 }  // namespace qtrace::engine

@@ -46,4 +46,21 @@ class Buffer {
   std::byte* mapped_ = nullptr;
 };
 
+// A device-local buffer that shaders read as a uniform texel buffer (samplerBuffer, usamplerBuffer)
+// of `format`, filled once from host data. Throws std::length_error when it holds more texels than
+// the device's maxTexelBufferElements.
+class TexelBuffer {
+ public:
+  TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes);
+
+  vk::BufferView view() const { return *view_; }
+  std::size_t texels() const { return texels_; }
+  vk::DeviceSize bytes() const { return buffer_.size(); }
+
+ private:
+  std::size_t texels_;
+  Buffer buffer_;
+  vk::raii::BufferView view_{nullptr};
+};
+
 }  // namespace qtrace::engine

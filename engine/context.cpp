@@ -215,6 +215,7 @@ Context::Context(const ContextOptions& options) {
   info_.timestamp_period_ns = props.limits.timestampPeriod;
   info_.timestamp_valid_bits = physical_.getQueueFamilyProperties()[queue_family_].timestampValidBits;
   info_.max_push_constants = props.limits.maxPushConstantsSize;
+  info_.max_texel_buffer_elements = props.limits.maxTexelBufferElements;
 }
 
 Context::~Context() {

@@ -38,6 +38,7 @@ struct DeviceInfo {
   double timestamp_period_ns = 0;
   std::uint32_t timestamp_valid_bits = 0;
   std::uint32_t max_push_constants = 0;
+  std::uint32_t max_texel_buffer_elements = 0;
 };
 
 class Context {

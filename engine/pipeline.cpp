@@ -81,6 +81,12 @@ void ComputePipeline::set_uniform_buffer(std::uint32_t binding, const Buffer& bu
       vk::WriteDescriptorSet(*set_, binding, 0, vk::DescriptorType::eUniformBuffer, {}, info), {});
 }
 
+void ComputePipeline::set_texel_buffer(std::uint32_t binding, const TexelBuffer& buffer) {
+  const vk::BufferView view = buffer.view();
+  ctx_->device().updateDescriptorSets(
+      vk::WriteDescriptorSet(*set_, binding, 0, vk::DescriptorType::eUniformTexelBuffer, {}, {}, view), {});
+}
+
 void ComputePipeline::dispatch(vk::CommandBuffer cb, std::uint32_t gx, std::uint32_t gy, std::uint32_t gz,
                                std::span<const std::byte> push) const {
   if (push.size() != desc_.push_constant_size)

@@ -12,10 +12,11 @@ namespace qtrace::engine {
 class Context;
 class Buffer;
 class Image;
+class TexelBuffer;
 
 struct Binding {
   std::uint32_t binding;
-  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eUniformBuffer, eCombinedImageSampler
+  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eUniformBuffer, eUniformTexelBuffer, eCombinedImageSampler
 };
 
 struct SpecConstant {
@@ -40,6 +41,7 @@ class ComputePipeline {
   void set_sampled_image(std::uint32_t binding, const Image& image, vk::Sampler sampler);
   void set_storage_buffer(std::uint32_t binding, const Buffer& buffer);
   void set_uniform_buffer(std::uint32_t binding, const Buffer& buffer);
+  void set_texel_buffer(std::uint32_t binding, const TexelBuffer& buffer);
 
   // Binds the pipeline and its set, pushes `push` (size must match), and dispatches.
   void dispatch(vk::CommandBuffer cb, std::uint32_t groups_x, std::uint32_t groups_y, std::uint32_t groups_z,

@@ -1,6 +1,8 @@
 #include "shader_compiler.hpp"
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -52,6 +54,7 @@ class LibraryIncluder : public glslang::TShader::Includer {
 
   const std::string* find(const std::string& name) const {
     if (auto it = virtual_files_.find(name); it != virtual_files_.end()) return &it->second;
+    if (const std::string* text = from_override_dir(name)) return text;
     const auto& lib = shaders::embedded_sources();
     if (auto it = lib.find(name); it != lib.end()) {
       auto [slot, inserted] = library_copies_.try_emplace(name, std::string(it->second));
@@ -78,6 +81,19 @@ class LibraryIncluder : public glslang::TShader::Includer {
   void releaseInclude(IncludeResult* result) override { delete result; }
 
  private:
+  // QTRACE_GLSL_DIR: a folder laid out like glsl/ whose files replace the embedded ones, so that a
+  // shader can be changed and measured without rebuilding the binary (a developer's tool).
+  const std::string* from_override_dir(const std::string& name) const {
+    static const char* dir = std::getenv("QTRACE_GLSL_DIR");
+    if (!dir || !*dir) return nullptr;
+    std::ifstream in(std::string(dir) + "/" + name, std::ios::binary);
+    if (!in) return nullptr;
+    std::stringstream text;
+    text << in.rdbuf();
+    auto [slot, inserted] = library_copies_.insert_or_assign(name, text.str());
+    return &slot->second;
+  }
+
   static IncludeResult* make(const std::string& name, const std::string& text) {
     return new IncludeResult(name, text.c_str(), text.size(), nullptr);
   }

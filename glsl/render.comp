@@ -7,6 +7,8 @@
 // as its entry point, TraceResult QT_TRACE(Ray, TraceParams). Other defines from the host:
 //   QT_USES_FIELD    the method reads the quadric field (built by field/build_field.comp)
 //   QTRACE_FLOAT64   the scene is also available as `double sdf(dvec3)` (the float64 ground truth)
+//   QT_PRUNE         the scene is evaluated by the tape interpreter (prune/tape.glsl, through
+//                    scene_api.glsl), and the leaves it evaluates are counted per pixel
 // Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95).
 // Inputs: RenderParams push constants and the scene, `scene_api.glsl` (float sdf(vec3),
 // vec3 sdf_color(vec3), double sdf(dvec3) under QTRACE_FLOAT64). Contract: render_interface.h.
@@ -38,6 +40,9 @@ layout(push_constant, std430) uniform RenderPush {
 layout(set = 0, binding = QT_BINDING_COLOR, rgba8) uniform writeonly image2D color_image;
 layout(set = 0, binding = QT_BINDING_AOV, rgba32f) uniform writeonly image2D aov_image;
 layout(set = 0, binding = QT_BINDING_NORMAL, rgba32f) uniform writeonly image2D normal_image;
+#ifdef QT_PRUNE
+layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D leaves_image;
+#endif
 
 #define QT_INF uintBitsToFloat(0x7f800000u)  // +inf
 
@@ -135,6 +140,12 @@ void main() {
     float depth = on_surface ? result.t : QT_INF;
     imageStore(aov_image, texel,
                vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
+#ifdef QT_PRUNE
+    // The leaves the tracer's evaluations went through (normals and colour below are not counted);
+    // like the normals, only in the frame that writes the outputs (the trace is the same).
+    if ((params.control.y & (QT_FLAG_NORMALS | QT_FLAG_SHADE)) != 0u)
+        imageStore(leaves_image, texel, vec4(float(qt_leaf_evaluations), 0.0, 0.0, 0.0));
+#endif
 
     // Normals and shading only when asked for: timed frames trace and write the AOV image alone.
     if ((params.control.y & (QT_FLAG_NORMALS | QT_FLAG_SHADE)) == 0u) return;

@@ -12,8 +12,31 @@
 // precision; the glsl/sdf/ library files it includes are written the same way. Literals are
 // written R(<x>lf): a double constant, converted to real at compile time (so the float pass holds
 // no double at all). The macros are removed again at the end, so that shaders may use the names.
+//
+// With QT_PRUNE defined the same functions come from the tape interpreter instead (prune/tape.glsl:
+// each point evaluates only the part of the scene its cell of the pruning grid needs, with the
+// scene's data in two texel buffers), and the scene's generated constants come from the virtual
+// file "scene_tape.glsl". QTRACE_FLOAT64 is not available then: the float64 ground truth always
+// evaluates the whole scene.
 #ifndef QTRACE_SCENE_API_GLSL
 #define QTRACE_SCENE_API_GLSL
+
+#ifdef QT_PRUNE
+// The pruned scene (docs/pruning.md): the generated scene_tape.glsl (this scene's constants and the
+// glsl/sdf/ files of its leaf kinds) and the tape interpreter, in float32.
+#define real float
+#define rvec2 vec2
+#define rvec3 vec3
+#define rmat3 mat3
+#define R(x) real(x)
+#include "scene_tape.glsl"
+#include "prune/tape.glsl"
+#undef R
+#undef rmat3
+#undef rvec3
+#undef rvec2
+#undef real
+#else
 
 #define real float
 #define rvec2 vec2
@@ -44,5 +67,7 @@
 #undef rvec2
 #undef real
 #endif
+
+#endif  // QT_PRUNE
 
 #endif

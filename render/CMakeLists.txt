@@ -7,6 +7,7 @@ add_library(qtrace_render STATIC
   camera.cpp camera.hpp
   settings.cpp settings.hpp
   scene_shader.cpp scene_shader.hpp
+  scene_buffers.cpp scene_buffers.hpp
   images.hpp
   gpu_interface.hpp
   quadric_field.cpp quadric_field.hpp

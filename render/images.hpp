@@ -24,6 +24,7 @@ struct RenderImages {
   std::vector<std::uint8_t> color;   // RGBA8, row 0 at the top
   std::vector<float> aov;            // 4 per pixel: depth (+inf on miss), iterations, SDF evaluations, status
   std::vector<float> normal;         // 4 per pixel: xyz unit normal (0 on miss), 0
+  std::vector<float> leaves;         // with the tape interpreter: leaves evaluated along each ray; else empty
 
   std::size_t pixels() const { return std::size_t(width) * height; }
   AovPixel aov_at(std::size_t i) const {

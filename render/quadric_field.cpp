@@ -8,6 +8,7 @@
 #include "engine/shader_compiler.hpp"
 #include "engine/timestamps.hpp"
 #include "render/gpu_interface.hpp"
+#include "render/scene_buffers.hpp"
 
 namespace qtrace::render {
 
@@ -44,8 +45,9 @@ struct Passes {
 
 }  // namespace
 
-QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings)
-    : settings_(settings), layout_(field_layout(scene.bounds, settings.resolution)) {
+QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings,
+                           SceneEval eval)
+    : settings_(settings), eval_(eval), layout_(field_layout(scene.bounds, settings.resolution)) {
   using namespace engine;
   if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
   // Compile the three passes.
@@ -53,10 +55,17 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   desc.bindings = {{QT_FIELD_BINDING_IMAGE, vk::DescriptorType::eStorageImage},
                    {QT_FIELD_BINDING_K_BITS, vk::DescriptorType::eStorageBuffer},
                    {QT_FIELD_BINDING_PARAMS, vk::DescriptorType::eUniformBuffer}};
+  std::unique_ptr<SceneBuffers> buffers;
+  if (eval != SceneEval::inline_glsl) {
+    SceneBuffers::add_bindings(desc);
+    buffers = std::make_unique<SceneBuffers>(ctx, *scene_tape(scene, eval));
+  }
   Passes passes;
   auto make = [&](const char* define) {
     CompileStats cs;
-    auto spirv = compile_compute({"field/build_field.comp", {{define, "1"}}, {{"scene.glsl", scene.glsl}}}, &cs);
+    CompileRequest request{"field/build_field.comp", {{define, "1"}}, {}};
+    add_scene_source(request, scene, eval);
+    auto spirv = compile_compute(request, &cs);
     stats_.glslang_ms += cs.milliseconds;
     auto p = std::make_unique<ComputePipeline>(ctx, spirv, desc);
     stats_.pipeline_ms += p->creation_ms();
@@ -93,6 +102,7 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
       p->set_storage_image(QT_FIELD_BINDING_IMAGE, img);
       p->set_storage_buffer(QT_FIELD_BINDING_K_BITS, bits);
       p->set_uniform_buffer(QT_FIELD_BINDING_PARAMS, ubo);
+      if (buffers) buffers->bind(*p);
     }
     const auto points = std::uint32_t(l.points());
     constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
@@ -114,5 +124,10 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
 }
 
 QuadricField::~QuadricField() = default;
+
+std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
+                                               const RenderSettings& settings) {
+  return std::make_shared<QuadricField>(ctx, scene, settings.field, scene_eval(scene, settings.prune, false));
+}
 
 }  // namespace qtrace::render

@@ -35,11 +35,14 @@ struct FieldBuildStats {
 
 class QuadricField {
  public:
-  QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings);
+  // The build evaluates the scene as `eval` says (render/scene_shader.hpp).
+  QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings,
+               SceneEval eval = SceneEval::inline_glsl);
   ~QuadricField();
 
   const FieldLayout& layout() const { return layout_; }
   const FieldSettings& settings() const { return settings_; }
+  SceneEval eval() const { return eval_; }
   const FieldBuildStats& stats() const { return stats_; }
   const engine::Image& image() const { return *image_; }
   const engine::Buffer& params() const { return *params_; }
@@ -49,10 +52,16 @@ class QuadricField {
 
  private:
   FieldSettings settings_;
+  SceneEval eval_;
   FieldLayout layout_;
   FieldBuildStats stats_;
   std::unique_ptr<engine::Image> image_;
   std::unique_ptr<engine::Buffer> params_;
 };
+
+// The field a render with `settings` uses: built from settings.field, evaluating the scene as the
+// render's methods do (pruned when settings.prune is on and the scene has a pruning grid).
+std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
+                                               const RenderSettings& settings);
 
 }  // namespace qtrace::render

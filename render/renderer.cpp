@@ -13,6 +13,7 @@
 #include "engine/window.hpp"
 #include "render/camera.hpp"
 #include "render/gpu_interface.hpp"
+#include "render/scene_buffers.hpp"
 
 namespace qtrace::render {
 
@@ -37,12 +38,15 @@ std::vector<std::uint8_t> as_rgba8(const std::vector<std::byte>& bytes) {
 
 }  // namespace
 
-engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field) {
+engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field,
+                                          SceneEval eval) {
+  if (float64 && eval != SceneEval::inline_glsl) throw std::invalid_argument("render pass: float64 needs the inline scene");
   engine::CompileRequest request;
   request.entry_file = "render.comp";
   if (with_field) request.defines.emplace_back("QT_USES_FIELD", "1");
   if (float64) request.defines.emplace_back("QTRACE_FLOAT64", "1");
-  request.virtual_files = {{"scene.glsl", scene.glsl}, {"method.glsl", method_glsl(method)}};
+  add_scene_source(request, scene, eval);
+  request.virtual_files["method.glsl"] = method_glsl(method);
   return request;
 }
 
@@ -52,25 +56,29 @@ struct Renderer::Impl {
   SceneShader scene;
   RenderTiming timing;
   bool float64 = false;
+  SceneEval eval = SceneEval::inline_glsl;
   std::shared_ptr<const QuadricField> field;
+  std::unique_ptr<SceneBuffers> buffers;  // tape evaluations
   std::unique_ptr<engine::ComputePipeline> pipeline;
-  std::unique_ptr<engine::Image> color, aov, normal;
+  std::unique_ptr<engine::Image> color, aov, normal, leaves;
 
   Impl(const engine::Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
       : ctx(c), settings(rs), scene(s) {
     using namespace engine;
     if (settings.width == 0 || settings.height == 0) throw std::invalid_argument("render: empty image");
     if (settings.tile == 0) throw std::invalid_argument("render: tile size 0");
-    float64 = is_ground_truth(settings.method) && settings.allow_float64 && ctx.info().float64;
+    eval = scene_eval(scene, settings.prune, is_ground_truth(settings.method));
+    float64 = is_ground_truth(settings.method) && settings.allow_float64 && ctx.info().float64 &&
+              eval == SceneEval::inline_glsl;
 
     if (uses_field(settings.method)) {
-      field = f ? std::move(f) : std::make_shared<QuadricField>(ctx, scene, settings.field);
+      field = f ? std::move(f) : make_field(ctx, scene, settings);
       settings.field = field->settings();
       timing.field = field->stats();
     }
 
     CompileStats stats;
-    auto spirv = compile_compute(render_pass_source(scene, settings.method, float64, field != nullptr), &stats);
+    auto spirv = compile_compute(render_pass_source(scene, settings.method, float64, field != nullptr, eval), &stats);
     timing.glslang_ms = stats.milliseconds;
     timing.glslang_cached = stats.cache_hit;
     timing.spirv_words = stats.spirv_words;
@@ -82,6 +90,10 @@ struct Renderer::Impl {
     if (field) {
       desc.bindings.push_back({QT_BINDING_FIELD, vk::DescriptorType::eStorageImage});
       desc.bindings.push_back({QT_BINDING_FIELD_PARAMS, vk::DescriptorType::eUniformBuffer});
+    }
+    if (eval != SceneEval::inline_glsl) {
+      SceneBuffers::add_bindings(desc);
+      desc.bindings.push_back({QT_BINDING_LEAVES, vk::DescriptorType::eStorageImage});
     }
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
@@ -98,6 +110,12 @@ struct Renderer::Impl {
     if (field) {
       pipeline->set_storage_image(QT_BINDING_FIELD, field->image());
       pipeline->set_uniform_buffer(QT_BINDING_FIELD_PARAMS, field->params());
+    }
+    if (eval != SceneEval::inline_glsl) {
+      buffers = std::make_unique<SceneBuffers>(ctx, *scene_tape(scene, eval));
+      buffers->bind(*pipeline);
+      leaves = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32Sfloat});
+      pipeline->set_storage_image(QT_BINDING_LEAVES, *leaves);
     }
   }
 
@@ -177,6 +195,7 @@ struct Renderer::Impl {
     RenderResult r;
     r.timing = timing;
     r.float64 = float64;
+    r.eval = eval;
     r.pixel_radius = params().up.w;
     if (field) r.field = field->layout();
     r.images.width = settings.width;
@@ -184,6 +203,7 @@ struct Renderer::Impl {
     r.images.color = as_rgba8(color->download());
     r.images.aov = aov->download_as<float>();
     r.images.normal = normal->download_as<float>();
+    if (leaves) r.images.leaves = leaves->download_as<float>();
     return r;
   }
 };

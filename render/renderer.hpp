@@ -34,14 +34,17 @@ struct RenderResult {
   RenderImages images;
   RenderTiming timing;
   bool float64 = false;              // the tracer evaluated the SDF in float64
+  SceneEval eval = SceneEval::inline_glsl;  // how the scene was evaluated
   float pixel_radius = 0;            // tan(fov_y / 2) / H: the cone tolerance per unit of t
   std::optional<FieldLayout> field;  // quadric methods: the grid
 };
 
-// The GLSL of the render pass for `method` on `scene`: glsl/render.comp with the generated scene.glsl
-// and method.glsl, the quadric field's declarations (with_field; the methods that use the field need
-// them) and the float64 scene (float64). Tests compile every variant without a GPU.
-engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field);
+// The GLSL of the render pass for `method` on `scene`: glsl/render.comp with the scene as `eval`
+// evaluates it (render/scene_shader.hpp), the generated method.glsl, the quadric field's
+// declarations (with_field; the methods that use the field need them) and the float64 scene
+// (float64; inline evaluation only). Tests compile every variant without a GPU.
+engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field,
+                                          SceneEval eval = SceneEval::inline_glsl);
 
 class Renderer {
  public:

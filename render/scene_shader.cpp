@@ -1,13 +1,72 @@
 #include "scene_shader.hpp"
 
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
 namespace qtrace::render {
 
-SceneShader scene_shader(const scene::Scene& scene) {
+SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options) {
   SceneShader s;
-  s.glsl = scene::emit_glsl(scene, &s.emit);
   s.bounds = scene.bounds;
   s.primitives = scene.primitive_count;
+  if (scene.primitive_count <= kMaxInlinePrimitives) s.glsl = scene::emit_glsl(scene, &s.emit);
+  const bool build = options.build && scene.primitive_count >= options.min_primitives;
+  if (options.build && !build)
+    s.prune_note = "the scene has " + std::to_string(scene.primitive_count) + " primitives, fewer than --prune-min " +
+                   std::to_string(options.min_primitives) + ": evaluated inline";
+  if (build || s.glsl.empty()) {
+    // The full tape alone needs no pruning: a one-cell grid then.
+    scene::PruneSettings grid = options.grid;
+    if (!build) grid.resolution = 1;
+    const scene::PrunedScene pruned(scene, grid);
+    if (build) {
+      auto p = std::make_shared<ScenePrune>();
+      p->grid = pruned.grid();
+      p->stats = pruned.stats();
+      const auto start = std::chrono::steady_clock::now();
+      p->tape = scene::make_tape(pruned);
+      p->tape_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      s.prune = std::move(p);
+    }
+    if (s.glsl.empty()) s.full_tape = std::make_shared<scene::Tape>(scene::make_tape(pruned, true));
+  }
   return s;
+}
+
+const char* scene_eval_name(SceneEval e) {
+  switch (e) {
+    case SceneEval::inline_glsl: return "inline";
+    case SceneEval::pruned: return "pruned";
+    case SceneEval::full_tape: return "full-tape";
+  }
+  return "?";
+}
+
+SceneEval scene_eval(const SceneShader& s, bool prune, bool ground_truth) {
+  if (prune && !ground_truth && s.prune) return SceneEval::pruned;
+  return s.glsl.empty() ? SceneEval::full_tape : SceneEval::inline_glsl;
+}
+
+const scene::Tape* scene_tape(const SceneShader& s, SceneEval e) {
+  switch (e) {
+    case SceneEval::inline_glsl: return nullptr;
+    case SceneEval::pruned: return &s.prune->tape;
+    case SceneEval::full_tape: return s.full_tape.get();
+  }
+  return nullptr;
+}
+
+void add_scene_source(engine::CompileRequest& r, const SceneShader& s, SceneEval e) {
+  if (e == SceneEval::inline_glsl) {
+    r.virtual_files["scene.glsl"] = s.glsl;
+    return;
+  }
+  const scene::Tape* tape = scene_tape(s, e);
+  if (!tape) throw std::logic_error("add_scene_source: no tape for this evaluation");
+  r.defines.emplace_back("QT_PRUNE", "1");
+  if (e == SceneEval::full_tape) r.defines.emplace_back("QT_TAPE_UNPRUNED", "1");
+  r.virtual_files["scene_tape.glsl"] = tape->glsl;
 }
 
 }  // namespace qtrace::render

@@ -1,20 +1,73 @@
 #pragma once
-// Scene -> what the GPU passes need: the generated scene.glsl and the conservative bounding box.
-// The one place where a scene becomes shader input (render, bench, view, emit-glsl and the tests).
+// Scene -> what the GPU passes need: the generated scene.glsl, the conservative bounding box and,
+// for per-region pruning, the scene's instruction tapes (scenegen/tape.hpp). The one place where a
+// scene becomes shader input (render, bench, view, emit-glsl and the tests).
+#include <memory>
+#include <optional>
 #include <string>
 
+#include "engine/shader_compiler.hpp"
 #include "scenegen/glsl_emitter.hpp"
+#include "scenegen/prune.hpp"
 #include "scenegen/scene.hpp"
+#include "scenegen/tape.hpp"
 
 namespace qtrace::render {
 
-struct SceneShader {
-  std::string glsl;        // scene.glsl (scenegen/glsl_emitter.hpp)
-  scene::Aabb bounds;      // the scene's conservative bounding box (finite)
-  scene::EmitStats emit;   // generation time and size
-  int primitives = 0;
+// Scenes with more primitives are not inlined as GLSL: compiling and JIT-compiling the inlined
+// code grows with the scene (4096 spheres: 21 s of pipeline creation and 15 s of JIT on lavapipe),
+// so their whole-scene evaluation runs the tape interpreter on the full expression instead.
+inline constexpr int kMaxInlinePrimitives = 4096;
+
+struct PruneOptions {
+  bool build = true;             // build the pruning grid and its tapes
+  scene::PruneSettings grid;     // --prune-res: cells along the longest axis (default: docs/pruning.md)
+  // --prune-min: smaller scenes are evaluated inline even with pruning on. The tape interpreter
+  // costs a fixed amount per evaluation (a cell lookup, two texel fetches per leaf, the stack), so
+  // it wins only where the scene is large enough: on lavapipe, paper models 0, 1, 3 and 4 (5-19
+  // primitives) ran 0.50-0.97 times as fast pruned, model 2 (24) 1.23 times (docs/pruning.md).
+  int min_primitives = 20;
 };
 
-SceneShader scene_shader(const scene::Scene& scene);
+inline constexpr int kDefaultPruneResolution = 64;
+
+// The pruned scene, ready for the GPU.
+struct ScenePrune {
+  scene::PruneGrid grid;
+  scene::PruneStats stats;       // the CPU build (host time)
+  scene::Tape tape;              // every cell's pruned tree
+  double tape_ms = 0;            // encoding the tapes (host time)
+};
+
+struct SceneShader {
+  std::string prune_note;        // why pruning is not used, when it was asked for and is not
+  std::string glsl;              // scene.glsl (scenegen/glsl_emitter.hpp); empty above kMaxInlinePrimitives
+  scene::Aabb bounds;            // the scene's conservative bounding box (finite)
+  scene::EmitStats emit;         // generation time and size
+  int primitives = 0;
+  std::shared_ptr<const ScenePrune> prune;        // null unless built
+  std::shared_ptr<const scene::Tape> full_tape;   // the whole expression, when glsl is empty
+};
+
+SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options = {});
+
+// How a pass evaluates the scene's SDF.
+enum class SceneEval {
+  inline_glsl,  // the generated scene.glsl: every primitive, inlined
+  pruned,       // the tape interpreter on the pruned tree of each point's cell
+  full_tape,    // the tape interpreter on the whole expression (scenes too large to inline)
+};
+const char* scene_eval_name(SceneEval e);  // "inline", "pruned", "full-tape"
+
+// The evaluation a pass uses: the ground truth and unpruned renders evaluate the whole scene
+// (inlined where it can be, so the ground truth stays independent of the pruning code), the others
+// the pruned tape when it was built and `prune` is on.
+SceneEval scene_eval(const SceneShader& scene, bool prune, bool ground_truth);
+
+// Adds what a shader including scene_api.glsl needs for `eval`: its defines and virtual files.
+void add_scene_source(engine::CompileRequest& request, const SceneShader& scene, SceneEval eval);
+
+// The tape a tape evaluation reads (null for inline_glsl).
+const scene::Tape* scene_tape(const SceneShader& scene, SceneEval eval);
 
 }  // namespace qtrace::render

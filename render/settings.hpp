@@ -42,6 +42,7 @@ struct RenderSettings {
   float relax_omega = 1.6f;           // relaxed sphere tracing (Keinert et al. 2014)
   float enhanced_omega = 0.95f;       // enhanced sphere tracing (Balint & Valasek 2018)
   bool allow_float64 = true;          // the ground truth runs in float64 when the device has shaderFloat64
+  bool prune = true;                  // --prune: evaluate each cell's pruned scene (not the ground truth)
   FieldSettings field;                // the quadric methods' field
 };
 

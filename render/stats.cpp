@@ -15,10 +15,10 @@ namespace {
 std::array<double, 3> xyz(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
-RayCounts count_rays(const RenderImages& images) {
+RayCounts count_rays(const RenderImages& images, int primitives) {
   RayCounts c;
   const std::size_t n = images.pixels();
-  double iterations = 0, evaluations = 0;
+  double iterations = 0, evaluations = 0, leaves = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const AovPixel px = images.aov_at(i);
     c.hits += px.status == kStatusHit;
@@ -30,7 +30,9 @@ RayCounts count_rays(const RenderImages& images) {
     c.rays_in_bounds += px.iterations > 0 || px.evaluations > 0 || px.status != kStatusMiss;
     c.max_iterations = std::max(c.max_iterations, double(px.iterations));
     c.max_evaluations = std::max(c.max_evaluations, double(px.evaluations));
+    leaves += images.leaves.empty() ? double(px.evaluations) * primitives : double(images.leaves[i]);
   }
+  c.mean_active_primitives = evaluations > 0 ? leaves / evaluations : 0;
   c.rays = n;
   c.mean_iterations = n ? iterations / n : 0;
   c.mean_evaluations = n ? evaluations / n : 0;
@@ -118,6 +120,24 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
         {"mean_iterations_in_bounds", c.mean_iterations_in_bounds},
         {"mean_sdf_evaluations_in_bounds", c.mean_evaluations_in_bounds}}},
   };
+  // Per-region pruning: what was asked, how the scene was evaluated, the structure and its cost.
+  json prune = {{"requested", s.prune}, {"eval", scene_eval_name(r.eval)}, {"mean_active_primitives", c.mean_active_primitives}};
+  if (ctx.shader && !ctx.shader->prune_note.empty()) prune["note"] = ctx.shader->prune_note;
+  if (ctx.shader && ctx.shader->prune) {
+    const ScenePrune& p = *ctx.shader->prune;
+    prune["grid"] = {{"resolution", {p.grid.res.x, p.grid.res.y, p.grid.res.z}}, {"cell", p.grid.cell}, {"lo", xyz(p.grid.lo)}};
+    prune["cells"] = p.stats.cells;
+    prune["trees"] = p.stats.distinct_trees;
+    prune["instructions"] = p.tape.instructions;
+    prune["bytes"] = p.tape.bytes();
+    prune["build_ms"] = p.stats.build_ms;
+    prune["tape_ms"] = p.tape_ms;
+    prune["levels"] = p.stats.levels;
+    prune["mean_primitives_per_cell"] = p.stats.mean_primitives;
+    prune["mean_primitives_per_cell_near_surface"] = p.stats.mean_primitives_near;
+    prune["max_primitives_per_cell"] = p.stats.max_primitives;
+  }
+  j["prune"] = prune;
   if (acc) {
     j["vs_reference"] = {{"status_differs", acc->status_differs},
                          {"depth_compared", acc->depth_compared},

@@ -8,6 +8,7 @@
 #include "render/images.hpp"
 #include "scenegen/scene.hpp"
 #include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
 #include "render/settings.hpp"
 
 namespace qtrace::render {
@@ -20,10 +21,14 @@ struct RayCounts {
   // miss), and means over them.
   std::uint64_t rays_in_bounds = 0;
   double mean_iterations_in_bounds = 0, mean_evaluations_in_bounds = 0;
+  // Primitives (leaves) evaluated per SDF evaluation, over the whole image: measured by the tape
+  // interpreter; with the inlined scene, every primitive every time.
+  double mean_active_primitives = 0;
 };
 
 // Over every pixel of the image (rays that miss the bounding box count with 0 iterations).
-RayCounts count_rays(const RenderImages& images);
+// `primitives`: the scene's, for renders without a per-pixel leaf count.
+RayCounts count_rays(const RenderImages& images, int primitives = 0);
 
 // A render against the ground truth (the reference method's render of the same view).
 struct Accuracy {
@@ -57,6 +62,7 @@ struct StatsContext {
   double scene_glsl_ms = 0;   // scene GLSL generation
   std::size_t scene_glsl_bytes = 0;
   int primitives = 0;
+  const SceneShader* shader = nullptr;  // for the "prune" section
 };
 
 // `accuracy` (when the ground truth was rendered too) adds a "vs_reference" section; depth errors

@@ -9,7 +9,10 @@ add_library(qtrace_scenegen STATIC
   scene_csg.cpp
   number_format.cpp number_format.hpp
   glsl_emitter.cpp glsl_emitter.hpp
-  cpu_reference.cpp cpu_reference.hpp)
+  cpu_reference.cpp cpu_reference.hpp
+  expression.cpp expression.hpp
+  prune.cpp prune.hpp
+  tape.cpp tape.hpp)
 # Consumers include "scenegen/scene.hpp" (path-prefixed, from the project root).
 target_include_directories(qtrace_scenegen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qtrace_scenegen PUBLIC glm::glm fmt::fmt PRIVATE qtrace_warnings)

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <algorithm>
 #include <sstream>
 #include <vector>
 
@@ -61,6 +62,46 @@ render::RenderSettings scene_settings(const scene::Scene& scene, Size2 size, int
   s.max_iterations = std::uint32_t(iterations);
   s.camera = scene::camera_or_default(scene);
   return s;
+}
+
+void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
+  cmd.add_option("--prune", prune.modes,
+                 std::string("per-region pruning: 'on' evaluates, in each cell of a grid over the scene, only the part "
+                             "of the scene that can matter there; 'off' evaluates the whole scene everywhere (the ground "
+                             "truth always does)") +
+                     (list ? "; 'on,off' measures both" : ""))
+      ->capture_default_str();
+  cmd.add_option("--prune-res", prune.resolution, "pruning grid: cells along the scene box's longest axis")
+      ->capture_default_str();
+  cmd.add_option("--prune-min", prune.min_primitives,
+                 "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
+                 "outweighs what pruning saves there)")
+      ->capture_default_str();
+}
+
+std::vector<bool> parse_prune_modes(const std::string& text, bool list) {
+  std::vector<bool> modes;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item != "on" && item != "off")
+      throw UsageError("--prune: 'on' or 'off'" + std::string(list ? " or a list of them" : "") + ", got '" + text + "'");
+    const bool on = item == "on";
+    if (std::find(modes.begin(), modes.end(), on) == modes.end()) modes.push_back(on);
+  }
+  if (modes.empty() || (!list && text.find(',') != std::string::npos))
+    throw UsageError("--prune: 'on' or 'off'" + std::string(list ? " or a list of them" : "") + ", got '" + text + "'");
+  return modes;
+}
+
+render::PruneOptions prune_options(const PruneCli& prune, bool build) {
+  if (prune.resolution < 1 || prune.resolution > 256) throw UsageError("--prune-res: must be in 1..256");
+  if (prune.min_primitives < 0) throw UsageError("--prune-min: must be at least 0");
+  render::PruneOptions p;
+  p.build = build;
+  p.grid.resolution = prune.resolution;
+  p.min_primitives = prune.min_primitives;
+  return p;
 }
 
 void add_engine_options(CLI::App& cmd, EngineOptions& opts) {

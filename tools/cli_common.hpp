@@ -10,6 +10,7 @@
 
 #include "engine/context.hpp"
 #include "render/method.hpp"
+#include "render/scene_shader.hpp"
 #include "render/settings.hpp"
 #include "scenegen/scene.hpp"
 
@@ -37,6 +38,19 @@ std::vector<render::Method> parse_methods(const std::string& text, const std::st
 
 // The settings of a render of `scene` at `size`: its camera (or the default one), the iteration limit.
 render::RenderSettings scene_settings(const scene::Scene& scene, Size2 size, int iterations);
+
+// --prune, --prune-res and --prune-min (render, bench, view). `modes` is "on" or "off"; with
+// `list`, a comma-separated list of them (bench compares both in one run).
+struct PruneCli {
+  std::string modes = "on";
+  int resolution = render::kDefaultPruneResolution;
+  int min_primitives = render::PruneOptions{}.min_primitives;
+};
+void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list = false);
+// The modes asked for (true = on), each once; throws UsageError for anything else.
+std::vector<bool> parse_prune_modes(const std::string& text, bool list = false);
+// What scene_shader builds for them; throws UsageError for values outside their ranges.
+render::PruneOptions prune_options(const PruneCli& prune, bool build);
 
 // Options every GPU subcommand takes.
 struct EngineOptions {

@@ -29,6 +29,7 @@ struct RenderOptions {
   std::string color, depth, normal, heatmap, aov, stats;
   render::FieldSettings field;
   std::string field_unit = "world";
+  PruneCli prune;
   EngineOptions engine;
 };
 
@@ -99,7 +100,8 @@ int run_render(const RenderOptions& o) {
       if (!path->empty()) io::check_output_path(output_for(*path, m, several));
 
   const scene::Scene sc = scene::load_scene(o.scene);
-  const render::SceneShader shader = render::scene_shader(sc);
+  const bool prune = parse_prune_modes(o.prune.modes).front();
+  const render::SceneShader shader = render::scene_shader(sc, prune_options(o.prune, prune));
   render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.repeat = o.repeat;
   settings.tile = std::uint32_t(o.tile);
@@ -108,14 +110,16 @@ int run_render(const RenderOptions& o) {
   if (!o.up.empty()) settings.camera.up = parse_vec3(o.up, "--up");
   if (o.fov != 0) settings.camera.fov_y_deg = o.fov;
   settings.shade = !o.color.empty();
+  settings.prune = prune;
   settings.field = o.field;
   settings.field.distance_unit = render::parse_field_unit(o.field_unit);
   render::validate(settings.field);
   render::validate(settings);
 
   auto ctx = make_context(o.engine);
-  const render::StatsContext sctx{o.scene, sc.name, ctx->info().name, ctx->info().driver, ctx->info().api_version,
-                                  shader.emit.milliseconds, shader.emit.bytes, sc.primitive_count};
+  const render::StatsContext sctx{o.scene,          sc.name,          ctx->info().name,   ctx->info().driver,
+                                  ctx->info().api_version, shader.emit.milliseconds, shader.emit.bytes, sc.primitive_count,
+                                  &shader};
 
   struct Row {
     render::Method method;
@@ -134,10 +138,10 @@ int run_render(const RenderOptions& o) {
   std::shared_ptr<const render::QuadricField> field;  // built once, shared by the quadric methods
   for (auto m : order) {
     settings.method = m;
-    if (render::uses_field(m) && !field) field = std::make_shared<render::QuadricField>(*ctx, shader, settings.field);
+    if (render::uses_field(m) && !field) field = render::make_field(*ctx, shader, settings);
     render::Renderer renderer(*ctx, shader, settings, render::uses_field(m) ? field : nullptr);
     Row row{m, renderer.render(), {}, {}};
-    row.counts = render::count_rays(row.result.images);
+    row.counts = render::count_rays(row.result.images, sc.primitive_count);
     const auto& result = row.result;
     const auto& counts = row.counts;
     if (with_truth) row.accuracy = render::compare_to_truth(result.images, rows.empty() ? result.images : rows.front().result.images);
@@ -155,6 +159,16 @@ int run_render(const RenderOptions& o) {
       std::printf("  %s field: %ux%ux%u points, cell %.4g, %u rays per point, built in %.3f ms GPU\n",
                   std::string(render::method_name(m)).c_str(), f.res.x, f.res.y, f.res.z, f.cell, settings.field.rays,
                   result.timing.field->gpu_ms);
+    }
+    if (result.eval == render::SceneEval::pruned) {
+      const auto& p = *shader.prune;
+      std::printf("  %s pruned: %.2f of %d primitives per SDF evaluation; grid %dx%dx%d, %d trees, %.1f MiB, built in "
+                  "%.1f ms + %.1f ms (host)\n",
+                  std::string(render::method_name(m)).c_str(), counts.mean_active_primitives, sc.primitive_count,
+                  p.grid.res.x, p.grid.res.y, p.grid.res.z, p.stats.distinct_trees, double(p.tape.bytes()) / (1 << 20),
+                  p.stats.build_ms, p.tape_ms);
+    } else if (settings.prune && !render::is_ground_truth(m) && !shader.prune_note.empty()) {
+      std::printf("  %s not pruned: %s\n", std::string(render::method_name(m)).c_str(), shader.prune_note.c_str());
     }
     rows.push_back(std::move(row));
   }
@@ -232,6 +246,7 @@ void add_render_command(CLI::App& app, Run& run) {
   cmd->add_option("--field-threshold", o->field.phase1_threshold,
                   "quadric tracing: phase 1 ends at steps shorter than this many cells")
       ->capture_default_str();
+  add_prune_options(*cmd, o->prune);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_render(*o); }; });
 }

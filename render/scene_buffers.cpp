@@ -1,0 +1,21 @@
+#include "scene_buffers.hpp"
+
+#include "render/gpu_interface.hpp"
+
+namespace qtrace::render {
+
+SceneBuffers::SceneBuffers(const engine::Context& ctx, const scene::Tape& tape)
+    : cells_(ctx, std::as_bytes(std::span(tape.cells)), vk::Format::eR32G32B32A32Uint, 16),
+      tape_(ctx, std::as_bytes(std::span(tape.texels)), vk::Format::eR32G32B32A32Uint, 16) {}
+
+void SceneBuffers::add_bindings(engine::PipelineDesc& desc) {
+  desc.bindings.push_back({QT_BINDING_SCENE_CELLS, vk::DescriptorType::eUniformTexelBuffer});
+  desc.bindings.push_back({QT_BINDING_SCENE_TAPE, vk::DescriptorType::eUniformTexelBuffer});
+}
+
+void SceneBuffers::bind(engine::ComputePipeline& pipeline) const {
+  pipeline.set_texel_buffer(QT_BINDING_SCENE_CELLS, cells_);
+  pipeline.set_texel_buffer(QT_BINDING_SCENE_TAPE, tape_);
+}
+
+}  // namespace qtrace::render

@@ -1,0 +1,319 @@
+#include "prune.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+namespace qtrace::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Slack of the cell ranges: the half-diagonal grows by 0.1 % and by a few float32 ulps of the grid's
+// coordinates, so that a point a rounding error outside a cell (the GPU finds cells in float32)
+// still lies inside the region the cell's tree was proven for.
+double range_radius(const PruneGrid& g, double half_diagonal) {
+  const glm::dvec3 hi = g.hi();
+  const double coord = std::max({std::abs(g.lo.x), std::abs(g.lo.y), std::abs(g.lo.z), std::abs(hi.x), std::abs(hi.y),
+                                 std::abs(hi.z)});
+  return 1.001 * half_diagonal + 4e-7 * coord;
+}
+
+// One region's tree, linked for evaluation: positions are indices into the tree's node list.
+struct Linked {
+  std::vector<int> pos_of;  // expression node -> its position in the tree, or -1
+  std::vector<int> first_child, last_child, next_sibling;
+  std::vector<double> val;
+  std::vector<glm::dvec3> col;
+  explicit Linked(std::size_t nodes) : pos_of(nodes, -1) {}
+
+  void link(const Expression& e, std::span<const int> tree) {
+    const std::size_t n = tree.size();
+    first_child.assign(n, -1);
+    last_child.assign(n, -1);
+    next_sibling.assign(n, -1);
+    val.resize(n);
+    col.resize(n);
+    for (std::size_t i = 0; i < n; ++i) pos_of[static_cast<std::size_t>(tree[i])] = static_cast<int>(i);
+    for (std::size_t i = 1; i < n; ++i) {
+      const int p = pos_of[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(tree[i])].parent)];
+      const auto pi = static_cast<std::size_t>(p);
+      if (first_child[pi] < 0) {
+        first_child[pi] = static_cast<int>(i);
+      } else {
+        next_sibling[static_cast<std::size_t>(last_child[pi])] = static_cast<int>(i);
+      }
+      last_child[pi] = static_cast<int>(i);
+    }
+  }
+
+  void unlink(std::span<const int> tree) {
+    for (int id : tree) pos_of[static_cast<std::size_t>(id)] = -1;
+  }
+
+  // Values (and colours) of every node of the linked tree at p; returns the root's.
+  double evaluate(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
+    for (std::size_t i = tree.size(); i-- > 0;) {
+      const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
+      if (n.op == ExprOp::leaf) {
+        val[i] = leaf_value(n, s, p);
+        col[i] = n.color;
+        continue;
+      }
+      Fold fold(n);
+      for (int c = first_child[i]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
+        fold.add(val[static_cast<std::size_t>(c)], col[static_cast<std::size_t>(c)]);
+      val[i] = fold.value();
+      col[i] = fold.color();
+    }
+    return val[0];
+  }
+};
+
+// Per-thread working memory of the build.
+struct Scratch {
+  Linked tree;
+  std::vector<std::uint8_t> keep;  // per position of the tree: kept in the sub-region
+  std::vector<int> cand;           // an operator's operands (positions), in order
+  std::vector<std::size_t> kept;
+  explicit Scratch(std::size_t nodes) : tree(nodes) {}
+};
+
+// Marks in sc.keep the operands (positions sc.cand, in fold order) of operator n that can change
+// its value in the cell, given the operands' values v at the cell centre and the range radius rho:
+// every operand lies in [v - rho, v + rho] over the cell. See docs/pruning.md.
+void select_operands(const ExprNode& n, double rho, Scratch& sc) {
+  const std::vector<double>& v = sc.tree.val;
+  const auto lo = [&](std::size_t j) { return v[static_cast<std::size_t>(sc.cand[j])] - rho; };
+  const auto hi = [&](std::size_t j) { return v[static_cast<std::size_t>(sc.cand[j])] + rho; };
+  const std::size_t m = sc.cand.size();
+  switch (n.op) {
+    case ExprOp::min: {
+      // An operand whose lowest value is above another's highest is never the minimum.
+      double u = kInf;
+      for (std::size_t j = 0; j < m; ++j) u = std::min(u, hi(j));
+      for (std::size_t j = 0; j < m; ++j)
+        if (lo(j) <= u) sc.keep[static_cast<std::size_t>(sc.cand[j])] = 1;
+      return;
+    }
+    case ExprOp::max: {
+      double l = -kInf;
+      for (std::size_t j = 0; j < m; ++j) l = std::max(l, lo(j));
+      for (std::size_t j = 0; j < m; ++j)
+        if (hi(j) >= l) sc.keep[static_cast<std::size_t>(sc.cand[j])] = 1;
+      return;
+    }
+    case ExprOp::smin:
+    case ExprOp::smax: {
+      // The fold acc <- smin_k(acc, t) leaves acc unchanged where t >= acc + k (the blend is zero
+      // there), so an operand at least k above everything kept before it is dropped; the first
+      // operand is dropped while the next kept one lies k or more below it (smin_k(t0, t1) = t1).
+      // smax is the mirror image: work on the negated ranges.
+      const double s = n.op == ExprOp::smin ? 1.0 : -1.0;
+      const auto slo = [&](std::size_t j) { return s > 0 ? lo(j) : -hi(j); };
+      const auto shi = [&](std::size_t j) { return s > 0 ? hi(j) : -lo(j); };
+      sc.kept.clear();
+      double acc_hi = kInf;
+      for (std::size_t j = 0; j < m; ++j) {
+        if (!sc.kept.empty() && slo(j) >= acc_hi + n.k) continue;
+        sc.kept.push_back(j);
+        acc_hi = std::min(acc_hi, shi(j));
+      }
+      std::size_t first = 0;
+      while (sc.kept.size() - first >= 2 && slo(sc.kept[first]) >= shi(sc.kept[first + 1]) + n.k) ++first;
+      for (std::size_t j = first; j < sc.kept.size(); ++j) sc.keep[static_cast<std::size_t>(sc.cand[sc.kept[j]])] = 1;
+      return;
+    }
+    case ExprOp::leaf: return;
+  }
+}
+
+// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it.
+void prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
+           Scratch& sc, std::vector<int>& out, double* root_value) {
+  sc.tree.link(e, tree);
+  const double root = sc.tree.evaluate(e, s, tree, c);
+  if (root_value) *root_value = root;
+  sc.keep.assign(tree.size(), 0);
+  sc.keep[0] = 1;
+  out.clear();
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    if (!sc.keep[i]) continue;  // dropped (an ancestor was dropped, or the operator dropped it)
+    out.push_back(tree[i]);
+    const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
+    if (n.op == ExprOp::leaf) continue;
+    sc.cand.clear();
+    for (int ch = sc.tree.first_child[i]; ch >= 0; ch = sc.tree.next_sibling[static_cast<std::size_t>(ch)]) sc.cand.push_back(ch);
+    select_operands(n, rho, sc);
+  }
+  sc.tree.unlink(tree);
+}
+
+std::uint64_t hash_list(std::span<const int> v) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (int x : v) {
+    h ^= static_cast<std::uint32_t>(x);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Runs body(index, scratch) for index in [0, count) on every hardware thread.
+template <typename F>
+void parallel_for(int count, std::size_t nodes, F body) {
+  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 16u));
+  std::atomic<int> next{0};
+  auto work = [&] {
+    Scratch sc(nodes);
+    for (;;) {
+      const int begin = next.fetch_add(64);
+      if (begin >= count) return;
+      for (int i = begin; i < std::min(count, begin + 64); ++i) body(i, sc);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+int PruneGrid::cell_of(const glm::dvec3& p) const {
+  glm::ivec3 i;
+  for (int a = 0; a < 3; ++a) {
+    const double g = (p[a] - lo[a]) / cell;
+    if (!(g >= 0.0 && g <= double(res[a]))) return -1;
+    i[a] = std::min(static_cast<int>(g), res[a] - 1);
+  }
+  return index(i);
+}
+
+PruneGrid prune_grid(const Aabb& box, const PruneSettings& settings) {
+  if (settings.resolution < 1) throw std::invalid_argument("prune grid: resolution must be at least 1");
+  if (!box.finite()) throw std::invalid_argument("prune grid: the scene box is not finite");
+  const glm::dvec3 size = box.size();
+  const double longest = std::max({size.x, size.y, size.z});
+  const double grown = longest * (1.0 + 2.0 * settings.margin);
+  PruneGrid g;
+  g.cell = grown > 0.0 ? grown / settings.resolution : 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double extent = size[a] + 2.0 * settings.margin * longest;
+    g.res[a] = std::max(1, static_cast<int>(std::ceil(extent / g.cell - 1e-9)));
+    g.lo[a] = box.center()[a] - 0.5 * g.res[a] * g.cell;
+  }
+  return g;
+}
+
+std::span<const int> PrunedScene::tree(int t) const {
+  const auto i = static_cast<std::size_t>(t);
+  return {entries_.data() + offsets_[i], offsets_[i + 1] - offsets_[i]};
+}
+
+int PrunedScene::tree_at(const glm::dvec3& p) const {
+  const int c = grid_.cell_of(p);
+  return c < 0 ? 0 : tree_of_cell(c);
+}
+
+PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
+    : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t nodes = expr_.nodes.size();
+
+  // Distinct trees, deduplicated by content.
+  std::unordered_multimap<std::uint64_t, int> by_hash;
+  offsets_.push_back(0);
+  auto intern = [&](std::span<const int> list) {
+    const std::uint64_t h = hash_list(list);
+    auto [b, e] = by_hash.equal_range(h);
+    for (auto it = b; it != e; ++it) {
+      const auto t = tree(it->second);
+      if (std::equal(t.begin(), t.end(), list.begin(), list.end())) return it->second;
+    }
+    entries_.insert(entries_.end(), list.begin(), list.end());
+    offsets_.push_back(entries_.size());
+    const int id = static_cast<int>(offsets_.size()) - 2;
+    by_hash.emplace(h, id);
+    int leaves = 0;
+    for (int i : list) leaves += expr_.nodes[static_cast<std::size_t>(i)].op == ExprOp::leaf;
+    tree_primitives_.push_back(leaves);
+    return id;
+  };
+  std::vector<int> full(nodes);
+  for (std::size_t i = 0; i < nodes; ++i) full[i] = static_cast<int>(i);
+  intern(full);  // tree 0
+
+  // Levels: the finest is the grid; each coarser one halves the cells per axis, down to at most 4
+  // along the longest axis.
+  const int longest = std::max({grid_.res.x, grid_.res.y, grid_.res.z});
+  int levels = 1;
+  while ((longest + (1 << (levels - 1)) - 1) / (1 << (levels - 1)) > 4) ++levels;
+  stats_.levels = levels;
+
+  std::vector<int> parent_tree(1, 0);  // above the coarsest level: the full tree for the whole box
+  glm::ivec3 parent_dims(1);
+  int parent_shift = 0;
+  std::vector<double> root_values;
+  for (int level = 0; level < levels; ++level) {
+    const int shift = levels - 1 - level;
+    const glm::ivec3 dims = (grid_.res + glm::ivec3((1 << shift) - 1)) / (1 << shift);
+    const int count = dims.x * dims.y * dims.z;
+    const bool finest = level == levels - 1;
+    std::vector<std::vector<int>> lists(static_cast<std::size_t>(count));
+    if (finest) root_values.assign(static_cast<std::size_t>(count), 0.0);
+    parallel_for(count, nodes, [&](int ci, Scratch& sc) {
+      const glm::ivec3 i(ci % dims.x, (ci / dims.x) % dims.y, ci / (dims.x * dims.y));
+      const glm::ivec3 pi = level == 0 ? glm::ivec3(0) : i >> (parent_shift - shift);
+      const int parent = parent_tree[static_cast<std::size_t>((pi.z * parent_dims.y + pi.y) * parent_dims.x + pi.x)];
+      const glm::dvec3 lo = grid_.lo + glm::dvec3(i << shift) * grid_.cell;
+      const glm::dvec3 hi = grid_.lo + glm::dvec3(glm::min((i + 1) << shift, grid_.res)) * grid_.cell;
+      const double rho = range_radius(grid_, 0.5 * glm::length(hi - lo));
+      prune(expr_, scene, tree(parent), 0.5 * (lo + hi), rho, sc, lists[static_cast<std::size_t>(ci)],
+            finest ? &root_values[static_cast<std::size_t>(ci)] : nullptr);
+    });
+    std::vector<int> ids(static_cast<std::size_t>(count));
+    for (int ci = 0; ci < count; ++ci) ids[static_cast<std::size_t>(ci)] = intern(lists[static_cast<std::size_t>(ci)]);
+    parent_tree = std::move(ids);
+    parent_dims = dims;
+    parent_shift = shift;
+  }
+  cell_tree_ = std::move(parent_tree);
+
+  stats_.cells = grid_.cells();
+  stats_.distinct_trees = trees();
+  stats_.tree_entries = entries_.size();
+  stats_.expression_nodes = static_cast<int>(nodes);
+  double sum = 0, near_sum = 0;
+  int near = 0;
+  const double near_limit = 2.0 * 0.5 * std::sqrt(3.0) * grid_.cell;
+  for (int c = 0; c < stats_.cells; ++c) {
+    const int p = primitives(tree_of_cell(c));
+    sum += p;
+    stats_.max_primitives = std::max(stats_.max_primitives, p);
+    if (std::abs(root_values[static_cast<std::size_t>(c)]) < near_limit) {
+      near_sum += p;
+      ++near;
+    }
+  }
+  stats_.mean_primitives = stats_.cells ? sum / stats_.cells : 0.0;
+  stats_.mean_primitives_near = near ? near_sum / near : 0.0;
+  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+double PrunedScene::sdf_and_color(const glm::dvec3& p, glm::dvec3* color) const {
+  thread_local std::unique_ptr<Linked> linked;
+  if (!linked || linked->pos_of.size() != expr_.nodes.size()) linked = std::make_unique<Linked>(expr_.nodes.size());
+  const auto t = tree(tree_at(p));
+  linked->link(expr_, t);
+  const double v = linked->evaluate(expr_, *scene_, t, p);
+  if (color) *color = linked->col[0];
+  linked->unlink(t);
+  return v;
+}
+
+}  // namespace qtrace::scene
