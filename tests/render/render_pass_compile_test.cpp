@@ -1,6 +1,7 @@
 // Every variant of the render pass compiles through the engine's glslang path, without a GPU: each
 // method of the table (render/methods.def) in float32 and with the float64 scene, with the quadric
-// field's declarations and, for the methods that do not read the field, without them.
+// field's declarations and, for the methods that do not read the field, without them; and each
+// method with the scene from the pruned tape and from the full tape.
 #include <gtest/gtest.h>
 
 #include "engine/error.hpp"
@@ -13,7 +14,10 @@ namespace {
 
 TEST(RenderPassCompile, EveryMethodPrecisionAndFieldVariant) {
   const scene::Scene sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "demo.json");
-  const render::SceneShader shader = render::scene_shader(sc);
+  render::PruneOptions prune;
+  prune.min_primitives = 0;
+  render::SceneShader shader = render::scene_shader(sc, prune);
+  shader.full_tape = std::make_shared<scene::Tape>(scene::make_tape(scene::PrunedScene(sc, {1, 0.125}), true));
   int compiled = 0, variants = 0;
   for (const auto& m : render::methods()) {
     variants += render::uses_field(m.method) ? 2 : 4;
@@ -32,8 +36,22 @@ TEST(RenderPassCompile, EveryMethodPrecisionAndFieldVariant) {
       }
     }
   }
+  for (const auto& m : render::methods()) {
+    for (auto eval : {render::SceneEval::pruned, render::SceneEval::full_tape}) {
+      ++variants;
+      SCOPED_TRACE(std::string(m.name) + " " + render::scene_eval_name(eval));
+      try {
+        const auto spirv = engine::compile_compute(
+            render::render_pass_source(shader, m.method, false, render::uses_field(m.method), eval));
+        EXPECT_EQ(spirv.at(0), 0x07230203u);
+        ++compiled;
+      } catch (const engine::ShaderCompileError& e) {
+        ADD_FAILURE() << e.what();
+      }
+    }
+  }
   EXPECT_EQ(compiled, variants);
-  EXPECT_GE(compiled, 20);  // the six methods of the paper's comparison at least
+  EXPECT_GE(compiled, 32);  // the six methods of the paper's comparison at least
 }
 
 }  // namespace

@@ -1,0 +1,140 @@
+// Per-region pruning on the GPU (lavapipe): the tape interpreter against the CPU, point by point,
+// and renders with pruning against renders without, pixel by pixel, on the paper's scenes.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/buffer.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/shader_compiler.hpp"
+#include "gpu_fixture.hpp"
+#include "render/scene_buffers.hpp"
+#include "render/scene_shader.hpp"
+#include "render/stats.hpp"
+#include "render_util.hpp"
+#include "scenegen/cpu_reference.hpp"
+
+namespace qtrace {
+namespace {
+
+class PruneGpu : public test::GpuTest {};
+
+render::SceneShader forced_prune(const scene::Scene& sc, int resolution = render::kDefaultPruneResolution) {
+  render::PruneOptions o;
+  o.min_primitives = 0;  // the tape even for the smallest scenes
+  o.grid.resolution = resolution;
+  return render::scene_shader(sc, o);
+}
+
+// 1000 points per shipped scene (in the box grown by 25 %), the pruned tape and the full tape on
+// the GPU against the CPU reference: values within the float32 tolerance of the inline test
+// (1e-5 of the scene size), colours equal.
+TEST_F(PruneGpu, TapeInterpreterMatchesTheCpuReference) {
+  constexpr int kPoints = 1000;
+  for (const auto& path : test::shipped_scenes()) {
+    SCOPED_TRACE(path.string());
+    const scene::Scene sc = scene::load_scene(path);
+    render::SceneShader shader = forced_prune(sc);
+    shader.full_tape = std::make_shared<scene::Tape>(scene::make_tape(scene::PrunedScene(sc, {1, 0.125}), true));
+    const glm::dvec3 size = sc.bounds.size();
+    const glm::dvec3 lo = sc.bounds.lo - 0.25 * size, hi = sc.bounds.hi + 0.25 * size;
+    std::mt19937_64 rng(std::hash<std::string>{}(path.filename().string()));
+    std::vector<float> points(kPoints * 4);
+    for (int i = 0; i < kPoints; ++i)
+      for (int a = 0; a < 3; ++a) points[i * 4 + a] = float(std::uniform_real_distribution<double>(lo[a], hi[a])(rng));
+    for (auto eval : {render::SceneEval::pruned, render::SceneEval::full_tape}) {
+      SCOPED_TRACE(render::scene_eval_name(eval));
+      engine::CompileRequest request{"tests/sdf_eval.comp", {{"QT_EVAL_COLOR", "1"}}, {}};
+      render::add_scene_source(request, shader, eval);
+      engine::PipelineDesc desc{{{0, vk::DescriptorType::eStorageBuffer},
+                                 {1, vk::DescriptorType::eStorageBuffer},
+                                 {2, vk::DescriptorType::eStorageBuffer}},
+                                16,
+                                {}};
+      render::SceneBuffers::add_bindings(desc);
+      engine::ComputePipeline pipeline(ctx(), engine::compile_compute(request), desc);
+      const render::SceneBuffers buffers(ctx(), *render::scene_tape(shader, eval));
+      buffers.bind(pipeline);
+      engine::Buffer in(ctx(), points.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, engine::MemoryKind::device_local);
+      engine::Buffer out(ctx(), kPoints * 2 * 4, vk::BufferUsageFlagBits::eStorageBuffer, engine::MemoryKind::device_local);
+      engine::Buffer colors(ctx(), kPoints * 4 * 4, vk::BufferUsageFlagBits::eStorageBuffer, engine::MemoryKind::device_local);
+      in.upload_values(std::span<const float>(points));
+      pipeline.set_storage_buffer(0, in);
+      pipeline.set_storage_buffer(1, out);
+      pipeline.set_storage_buffer(2, colors);
+      const std::uint32_t push[4] = {kPoints, 0, 0, 0};
+      ctx().submit_and_wait([&](vk::CommandBuffer cb) {
+        pipeline.dispatch(cb, (kPoints + 63) / 64, 1, 1, std::as_bytes(std::span(push)));
+      });
+      const auto values = out.download_as<float>();
+      const auto rgb = colors.download_as<float>();
+      const double tol = 1e-5 * sc.bounds.diagonal();
+      int bad_value = 0, bad_color = 0;
+      double worst = 0;
+      for (int i = 0; i < kPoints; ++i) {
+        const glm::dvec3 p(points[i * 4], points[i * 4 + 1], points[i * 4 + 2]);
+        glm::dvec3 want_color;
+        const double want = scene::sdf_and_color(sc, p, &want_color);
+        worst = std::max(worst, std::abs(values[i * 2] - want));
+        bad_value += !(std::abs(values[i * 2] - want) <= tol);
+        bad_color += glm::distance(glm::dvec3(rgb[i * 4], rgb[i * 4 + 1], rgb[i * 4 + 2]), want_color) > 1e-6;
+      }
+      EXPECT_EQ(bad_value, 0) << "worst " << worst << " vs tolerance " << tol;
+      EXPECT_EQ(bad_color, 0);
+    }
+  }
+}
+
+// Every paper scene at 320 x 240 with and without pruning (the tape forced even for the small ones):
+// the status agrees in >= 99.99 % of the pixels and the depth within 1e-5 of the scene size where
+// both hit; against the ground truth, pruning adds no miss of a surface.
+TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
+  constexpr std::uint32_t W = 320, H = 240;
+  std::printf("  model | method   | status differs | worst depth diff / size | false misses vs truth off/on | "
+              "primitives per evaluation\n");
+  for (int model = 0; model <= 8; ++model) {
+    SCOPED_TRACE("model" + std::to_string(model));
+    const scene::Scene sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" /
+                                              ("model" + std::to_string(model) + ".json"));
+    const render::SceneShader shader = forced_prune(sc);
+    render::RenderSettings s;
+    s.width = W;
+    s.height = H;
+    s.max_iterations = 32;
+    s.camera = scene::camera_or_default(sc);
+    s.shade = false;
+    s.method = render::Method::reference;
+    const auto truth = render::Renderer(ctx(), shader, s).render();
+    for (auto method : {render::Method::sphere, render::Method::enhanced}) {
+      s.method = method;
+      s.prune = false;
+      const auto off = render::Renderer(ctx(), shader, s).render();
+      s.prune = true;
+      const auto on = render::Renderer(ctx(), shader, s).render();
+      ASSERT_EQ(off.eval, render::SceneEval::inline_glsl);
+      ASSERT_EQ(on.eval, render::SceneEval::pruned);
+      int differ = 0;
+      double worst = 0;
+      for (std::size_t i = 0; i < on.images.pixels(); ++i) {
+        const auto a = off.images.aov_at(i), b = on.images.aov_at(i);
+        differ += a.status != b.status;
+        if (a.status == render::kStatusHit && b.status == render::kStatusHit)
+          worst = std::max(worst, std::abs(double(a.depth) - b.depth));
+      }
+      const auto acc_off = render::compare_to_truth(off.images, truth.images);
+      const auto acc_on = render::compare_to_truth(on.images, truth.images);
+      const auto counts = render::count_rays(on.images, sc.primitive_count);
+      std::printf("  %5d | %-8s | %14d | %23.3g | %13llu / %-13llu | %.2f of %d\n", model,
+                  std::string(render::method_name(method)).c_str(), differ, worst / sc.bounds.diagonal(),
+                  (unsigned long long)acc_off.false_misses, (unsigned long long)acc_on.false_misses,
+                  counts.mean_active_primitives, sc.primitive_count);
+      EXPECT_LE(differ, int(W * H / 10000)) << "more than 0.01 % of the pixels";
+      EXPECT_LE(worst, 1e-5 * sc.bounds.diagonal());
+      EXPECT_LE(acc_on.false_misses, acc_off.false_misses);
+      EXPECT_LT(counts.mean_active_primitives, sc.primitive_count);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace qtrace

@@ -1,0 +1,243 @@
+// Per-region pruning on the CPU (no GPU): the world-space expression equals the scene tree, every
+// cell's pruned tree equals the full one inside the cell (value and colour), the rules hold for each
+// operator, and the GPU tapes encode exactly the pruned trees (decoded here by a CPU interpreter
+// written from glsl/prune/tape_interface.h, independent of glsl/prune/tape.glsl).
+#include <bit>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "glsl/prune/tape_interface.h"
+#include "scenegen/cpu_reference.hpp"
+#include "scenegen/expression.hpp"
+#include "scenegen/prune.hpp"
+#include "scenegen/scene.hpp"
+#include "scenegen/tape.hpp"
+#include "test_util.hpp"
+
+namespace qtrace::scenegen_test {
+namespace {
+
+// Points uniformly in the scene's box grown by 25 % of its size on every side.
+std::vector<glm::dvec3> random_points(const scene::Scene& sc, int count, std::uint64_t seed) {
+  const glm::dvec3 size = sc.bounds.size();
+  const glm::dvec3 lo = sc.bounds.lo - 0.25 * size, hi = sc.bounds.hi + 0.25 * size;
+  std::mt19937_64 rng(seed);
+  std::vector<glm::dvec3> out(static_cast<std::size_t>(count));
+  for (auto& p : out)
+    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(lo[a], hi[a])(rng);
+  return out;
+}
+
+TEST(Prune, ExpressionEqualsTheSceneTree) {
+  for (const auto& path : shipped_scenes()) {
+    SCOPED_TRACE(path.string());
+    const scene::Scene sc = scene::load_scene(path);
+    const scene::Expression e = scene::make_expression(sc);
+    EXPECT_EQ(e.leaves, sc.primitive_count);
+    const double tol = 1e-9 * sc.bounds.diagonal();
+    int bad_value = 0, bad_color = 0;
+    for (const auto& p : random_points(sc, 20'000, 7)) {
+      glm::dvec3 c_expr, c_tree;
+      const double v = scene::evaluate(e, sc, p, &c_expr);
+      const double want = scene::sdf_and_color(sc, p, &c_tree);
+      bad_value += !(std::abs(v - want) <= tol);
+      bad_color += c_expr != c_tree;
+    }
+    EXPECT_EQ(bad_value, 0);
+    EXPECT_EQ(bad_color, 0);
+  }
+}
+
+// The acceptance check: 100 000 random points per shipped scene in the box grown by 25 %, the
+// pruned tree of the containing cell against the full tree, within 1e-9 of the scene size (the
+// difference is the rounding of composed transforms; measured: at most 1.3e-15 of the size).
+TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
+  for (const auto& path : shipped_scenes()) {
+    SCOPED_TRACE(path.string());
+    const scene::Scene sc = scene::load_scene(path);
+    for (int res : {8, 64}) {
+      scene::PruneSettings settings;
+      settings.resolution = res;
+      const scene::PrunedScene pruned(sc, settings);
+      const double tol = 1e-9 * sc.bounds.diagonal();
+      int bad_value = 0, bad_color = 0, in_grid = 0;
+      double worst = 0;
+      for (const auto& p : random_points(sc, res == 64 ? 100'000 : 20'000, 11)) {
+        glm::dvec3 c_pruned, c_tree;
+        const double v = pruned.sdf_and_color(p, &c_pruned);
+        const double want = scene::sdf_and_color(sc, p, &c_tree);
+        worst = std::max(worst, std::abs(v - want));
+        bad_value += !(std::abs(v - want) <= tol);
+        bad_color += c_pruned != c_tree;
+        in_grid += pruned.grid().cell_of(p) >= 0;
+      }
+      EXPECT_EQ(bad_value, 0) << "worst difference " << worst;
+      EXPECT_EQ(bad_color, 0);
+      EXPECT_GT(in_grid, 0);
+      // Pruning pays: a cell keeps fewer leaves than the scene has (for scenes of several parts).
+      if (sc.primitive_count >= 8) {
+        EXPECT_LT(pruned.stats().mean_primitives, 0.75 * sc.primitive_count);
+      }
+    }
+  }
+}
+
+// Every kept operator keeps at least one operand, so no subtree whose leaves are all dropped is
+// ever evaluated, and the coarse-to-fine build never keeps what the parent region dropped.
+TEST(Prune, KeptOperatorsKeepAnOperandAndFineCellsKeepLess) {
+  const scene::Scene sc = scene::load_scene(source_dir() / "scenes/paper/model7.json");
+  const scene::PrunedScene pruned(sc, {32, 0.125});
+  const scene::Expression& e = pruned.expression();
+  std::vector<std::uint8_t> kept(e.nodes.size());
+  for (int t = 0; t < pruned.trees(); ++t) {
+    std::fill(kept.begin(), kept.end(), 0);
+    for (int i : pruned.tree(t)) kept[static_cast<std::size_t>(i)] = 1;
+    for (int i : pruned.tree(t)) {
+      const auto& n = e.nodes[static_cast<std::size_t>(i)];
+      if (n.parent >= 0) {
+        ASSERT_TRUE(kept[static_cast<std::size_t>(n.parent)]) << "a kept node under a dropped one";
+      }
+      if (n.op == scene::ExprOp::leaf) continue;
+      int children = 0;
+      for (int c : n.children) children += kept[static_cast<std::size_t>(c)];
+      ASSERT_GE(children, 1);
+    }
+  }
+  EXPECT_EQ(pruned.primitives(0), 660);  // tree 0 is the full expression
+  EXPECT_LT(pruned.stats().mean_primitives, 20);
+}
+
+// The rules for smooth operators: an operand k or more above the running smooth minimum cannot
+// change it, and one closer than k must stay (it blends).
+TEST(Prune, SmoothUnionKeepsOperandsWithinTheBlendRadius) {
+  auto scene_with_gap = [](double gap) {
+    return scene::parse_json_scene(R"({"qtrace_scene":1,"root":{"type":"smooth_union","k":0.5,"children":[
+      {"type":"sphere","r":1},
+      {"type":"translate","v":[)" + std::to_string(2.0 + gap) + R"(,0,0],"children":[{"type":"sphere","r":1}]}]}})",
+                                   "smooth.json");
+  };
+  for (double gap : {0.05, 0.4, 1.5}) {
+    SCOPED_TRACE(gap);
+    const scene::Scene sc = scene_with_gap(gap);
+    const scene::PrunedScene pruned(sc, {32, 0.125});
+    int bad = 0;
+    for (const auto& p : random_points(sc, 20'000, 3))
+      bad += !(std::abs(pruned.sdf(p) - scene::sdf(sc, p)) <= 1e-12 * sc.bounds.diagonal());
+    EXPECT_EQ(bad, 0);
+    // Between the spheres, where their distances differ by less than k, both are kept.
+    const int mid = pruned.grid().cell_of({1.0 + 0.5 * gap, 0.0, 0.0});
+    ASSERT_GE(mid, 0);
+    EXPECT_EQ(pruned.primitives(pruned.tree_of_cell(mid)), 2);
+    // Far to the left only the first sphere is needed.
+    const int left = pruned.grid().cell_of({sc.bounds.lo.x, 0.0, 0.0});
+    ASSERT_GE(left, 0);
+    EXPECT_EQ(pruned.primitives(pruned.tree_of_cell(left)), 1);
+  }
+}
+
+// ---- The tapes, decoded on the CPU -----------------------------------------------------------------
+
+float f32(std::uint32_t bits) { return std::bit_cast<float>(bits); }
+
+// Runs cell entry `entry` of `tape` at p in float32, from the layout of tape_interface.h.
+float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3* color) {
+  const auto& L = tape.layout;
+  const std::uint32_t* cell = &tape.cells[static_cast<std::size_t>(entry) * 4];
+  std::vector<float> stack, sel;
+  std::vector<glm::vec3> col;
+  for (std::uint32_t i = 0; i < cell[1]; ++i) {
+    const std::uint32_t* t = &tape.texels[(static_cast<std::size_t>(cell[0]) + i * static_cast<std::size_t>(L.stride)) * 4];
+    const std::uint32_t ctrl = t[0];
+    const std::uint32_t kind = ctrl & QT_TAPE_KIND_MASK;
+    if (kind != 0) {
+      glm::vec3 q(f32(t[1]), f32(t[2]), f32(t[3]));
+      if (L.linear_texel >= 0) {
+        const std::uint32_t* m = t + 4 * L.linear_texel;
+        q += glm::vec3(glm::dot(glm::vec3(f32(m[0]), f32(m[1]), f32(m[2])), p),
+                       glm::dot(glm::vec3(f32(m[4]), f32(m[5]), f32(m[6])), p),
+                       glm::dot(glm::vec3(f32(m[8]), f32(m[9]), f32(m[10])), p));
+      } else {
+        q += p;
+      }
+      const int axis = int((ctrl >> QT_TAPE_AXIS_SHIFT) & 3u);
+      const glm::dvec3 qd(q);
+      const glm::dvec2 radial = axis == 0 ? glm::dvec2(qd.y, qd.z) : axis == 1 ? glm::dvec2(qd.x, qd.z) : glm::dvec2(qd.x, qd.y);
+      const double prm[3] = {f32(t[4]), f32(t[5]), f32(t[6])};
+      double d = 0;
+      switch (L.kinds[kind - 1]) {
+        case scene::NodeKind::sphere: d = scene::cpu::sd_sphere(qd, prm[0]); break;
+        case scene::NodeKind::box: d = scene::cpu::sd_box(qd, {prm[0], prm[1], prm[2]}); break;
+        case scene::NodeKind::cylinder: d = scene::cpu::sd_cylinder(radial, qd[axis], prm[0], prm[1]); break;
+        case scene::NodeKind::cone: d = scene::cpu::sd_cone(radial, qd[axis], prm[0], prm[1], prm[2]); break;
+        case scene::NodeKind::torus: d = scene::cpu::sd_torus(radial, qd[axis], prm[0], prm[1]); break;
+        case scene::NodeKind::plane: d = scene::cpu::sd_plane(qd, {prm[0], prm[1], prm[2]}, 0.0); break;
+        default: ADD_FAILURE() << "not a leaf kind";
+      }
+      const double scale = L.texel2 ? f32(t[8]) : ((ctrl >> QT_TAPE_NEGATE_BIT) & 1u) ? -1.0 : 1.0;
+      const float v = float(scale * d + f32(t[7]));
+      stack.push_back(v);
+      sel.push_back(v);
+      col.push_back(L.color_texel >= 0 ? glm::vec3(f32(t[4 * L.color_texel]), f32(t[4 * L.color_texel + 1]),
+                                                   f32(t[4 * L.color_texel + 2]))
+                                       : glm::vec3(0.0f));
+    }
+    const std::uint32_t merges = (ctrl >> QT_TAPE_MERGES_SHIFT) & 7u;
+    for (std::uint32_t j = 0; j < merges; ++j) {
+      const std::uint32_t op = (ctrl >> (QT_TAPE_OPS + 2 * j)) & 3u;
+      const float k = j < 2 ? f32(t[10 + j]) : f32(t[4 * L.k_texel + (j - 2)]);
+      const float b = stack.back(), a = stack[stack.size() - 2];
+      float r = op == QT_TAPE_OP_MAX ? std::max(a, b) : std::min(a, b);
+      if (op == QT_TAPE_OP_SMIN) r = float(scene::cpu::op_smin(a, b, k));
+      if (op == QT_TAPE_OP_SMAX) r = float(scene::cpu::op_smax(a, b, k));
+      const bool minimum = op == QT_TAPE_OP_MIN || op == QT_TAPE_OP_SMIN;
+      const float sa = sel[sel.size() - 2];
+      const bool take = minimum ? b < sa : b > sa;
+      const glm::vec3 c = take ? col.back() : col[col.size() - 2];
+      stack.pop_back(), sel.pop_back(), col.pop_back();
+      stack.back() = r, sel.back() = take ? b : sa, col.back() = c;
+    }
+    if ((ctrl >> QT_TAPE_RESET_BIT) & 1u) sel.back() = stack.back();
+    EXPECT_LE(int(stack.size()), L.stack);
+  }
+  EXPECT_EQ(stack.size(), 1u);
+  if (color) *color = col.empty() ? glm::vec3(0.0f) : col.back();
+  return stack.empty() ? 0.0f : stack.back();
+}
+
+TEST(Prune, TapesEncodeThePrunedTrees) {
+  for (const auto& path : shipped_scenes()) {
+    SCOPED_TRACE(path.string());
+    const scene::Scene sc = scene::load_scene(path);
+    const scene::PrunedScene pruned(sc, {32, 0.125});
+    for (bool unpruned : {false, true}) {
+      const scene::Tape tape = scene::make_tape(pruned, unpruned);
+      ASSERT_EQ(tape.cells.size(), 4u * (static_cast<std::size_t>(pruned.grid().cells()) + 1));
+      const double tol = 2e-5 * sc.bounds.diagonal();  // float32 against double
+      int bad_value = 0, bad_color = 0;
+      for (const auto& p : random_points(sc, 4'000, 5)) {
+        const int cell = pruned.grid().cell_of(p);
+        const int entry = unpruned || cell < 0 ? pruned.grid().cells() : cell;
+        glm::vec3 c;
+        const float v = run_tape(tape, entry, glm::vec3(p), &c);
+        glm::dvec3 want_color;
+        const double want = pruned.sdf_and_color(glm::dvec3(glm::vec3(p)), &want_color);
+        bad_value += !(std::abs(v - want) <= tol);
+        if (tape.layout.color_texel >= 0) bad_color += glm::distance(glm::dvec3(c), want_color) > 1e-6;
+      }
+      EXPECT_EQ(bad_value, 0);
+      EXPECT_EQ(bad_color, 0);
+      // Only what the scene uses reaches the shader.
+      for (const auto& info : scene::node_kinds()) {
+        if (!scene::is_primitive(info.kind)) continue;
+        bool used = false;
+        for (const auto& n : sc.nodes) used = used || n.kind == info.kind;
+        EXPECT_EQ(tape.glsl.find(std::string(info.glsl_file)) != std::string::npos, used) << info.keyword;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace qtrace::scenegen_test
