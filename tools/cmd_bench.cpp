@@ -1,6 +1,7 @@
 // `qtrace bench SCENE...`: every method at every iteration limit on every scene, timed on the GPU and
 // compared with the ground truth, as one table (terminal, markdown) and machine-readable rows (CSV,
 // JSON). Per scene the reference is rendered once and the quadric field built once.
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -24,6 +25,7 @@ struct BenchOptions {
   int repeat = 5;
   std::string csv, json, markdown;
   render::FieldSettings field;
+  PruneCli prune;
   EngineOptions engine;
 };
 
@@ -48,6 +50,7 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& opti
 struct Row {
   std::string scene;
   int primitives;
+  bool prune;
   render::Method method;
   int iterations;
   render::RenderResult result;
@@ -58,6 +61,9 @@ struct Row {
 
 int run_bench(const BenchOptions& o) {
   const auto methods = parse_methods(o.methods, "--methods", false);
+  const auto prune_modes = parse_prune_modes(o.prune.modes, true);
+  const bool any_prune = std::find(prune_modes.begin(), prune_modes.end(), true) != prune_modes.end();
+  const render::PruneOptions prune_opts = prune_options(o.prune, any_prune);
   const auto limits = parse_int_list(o.iterations, "--iterations");
   const Size2 size = parse_size(o.size, "--size");
   render::validate_repeat(o.repeat);
@@ -69,9 +75,11 @@ int run_bench(const BenchOptions& o) {
 
   auto ctx = make_context(o.engine);
   std::vector<Row> rows;
+  std::vector<std::shared_ptr<const render::SceneShader>> shaders;  // per scene, for the rows' prune data
   for (std::size_t si = 0; si < scenes.size(); ++si) {
     const auto& sc = scenes[si];
-    const render::SceneShader shader = render::scene_shader(sc);
+    const render::SceneShader shader = render::scene_shader(sc, prune_opts);
+    shaders.push_back(std::make_shared<render::SceneShader>(shader));
     render::RenderSettings s = scene_settings(sc, size, 1000);
     s.shade = false;
     s.field = o.field;
@@ -80,23 +88,26 @@ int run_bench(const BenchOptions& o) {
     auto truth = render::Renderer(*ctx, shader, s).render();
     s.repeat = o.repeat;
     std::fprintf(stderr, "%s: ground truth rendered (%.1f ms)\n", o.scenes[si].c_str(), truth.timing.median_ms);
-    std::shared_ptr<const render::QuadricField> field;
-    for (int limit : limits) {
-      const std::size_t first = rows.size();
-      for (auto m : methods) {
-        s.method = m;
-        s.max_iterations = std::uint32_t(limit);
-        if (render::uses_field(m) && !field) field = std::make_shared<render::QuadricField>(*ctx, shader, s.field);
-        auto result = render::Renderer(*ctx, shader, s, render::uses_field(m) ? field : nullptr).render();
-        Row row{o.scenes[si], sc.primitive_count, m, limit, std::move(result), {}, {}};
-        row.counts = render::count_rays(row.result.images);
-        row.accuracy = render::compare_to_truth(row.result.images, truth.images);
-        rows.push_back(std::move(row));
+    for (bool prune : prune_modes) {
+      s.prune = prune;
+      std::shared_ptr<const render::QuadricField> field;
+      for (int limit : limits) {
+        const std::size_t first = rows.size();
+        for (auto m : methods) {
+          s.method = m;
+          s.max_iterations = std::uint32_t(limit);
+          if (render::uses_field(m) && !field) field = render::make_field(*ctx, shader, s);
+          auto result = render::Renderer(*ctx, shader, s, render::uses_field(m) ? field : nullptr).render();
+          Row row{o.scenes[si], sc.primitive_count, prune, m, limit, std::move(result), {}, {}};
+          row.counts = render::count_rays(row.result.images, sc.primitive_count);
+          row.accuracy = render::compare_to_truth(row.result.images, truth.images);
+          rows.push_back(std::move(row));
+        }
+        for (std::size_t i = first; i < rows.size(); ++i)
+          for (std::size_t j = first; j < rows.size(); ++j)
+            if (rows[j].method == render::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
+              rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
       }
-      for (std::size_t i = first; i < rows.size(); ++i)
-        for (std::size_t j = first; j < rows.size(); ++j)
-          if (rows[j].method == render::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
-            rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
     }
   }
 
@@ -106,38 +117,44 @@ int run_bench(const BenchOptions& o) {
                                "(>= 1000 iterations{})\n\n",
                                info.name, info.driver, info.api_version, size.width, size.height, o.repeat,
                                info.float64 ? ", float64" : "");
-  md += "| scene | prims | iterations | method | GPU ms | vs sphere | SDF evals/ray | iterations/ray | unconverged | "
-        "status != ref | mean depth err / size | depth err sum vs sphere | field build ms |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "| scene | prims | prune | iterations | method | GPU ms | vs sphere | SDF evals/ray | prims/eval | iterations/ray | "
+        "unconverged | status != ref | mean depth err / size | depth err sum vs sphere | field build ms |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv = "scene,primitives,iterations,method,width,height,gpu_ms_median,gpu_ms_min,gpu_ms_max,repeat,"
                     "mean_sdf_evaluations,mean_sdf_evaluations_in_bounds,mean_iterations,mean_iterations_in_bounds,hits,"
                     "misses,unconverged,status_differs,mean_depth_error_rel_size,max_depth_error_rel_size,"
-                    "depth_error_sum_vs_sphere,field_build_ms,device,driver\n";
+                    "depth_error_sum_vs_sphere,field_build_ms,device,driver,prune,eval,mean_active_primitives,"
+                    "prune_build_ms\n";
   nlohmann::json js = nlohmann::json::array();
   for (const auto& r : rows) {
     double sphere_ms = 0;
     for (const auto& q : rows)
-      if (q.scene == r.scene && q.iterations == r.iterations && q.method == render::Method::sphere)
+      if (q.scene == r.scene && q.prune == r.prune && q.iterations == r.iterations && q.method == render::Method::sphere)
         sphere_ms = q.result.timing.median_ms;
     double diag = 0;
+    const render::ScenePrune* pruned = nullptr;
     for (std::size_t si = 0; si < scenes.size(); ++si)
-      if (o.scenes[si] == r.scene) diag = scenes[si].bounds.diagonal();
+      if (o.scenes[si] == r.scene) diag = scenes[si].bounds.diagonal(), pruned = shaders[si]->prune.get();
+    const double prune_ms = r.result.eval == render::SceneEval::pruned ? pruned->stats.build_ms + pruned->tape_ms : 0;
+    const char* prune_name = r.prune ? "on" : "off";
     const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
     const std::string name(render::method_name(r.method));
-    md += fmt::format("| {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.3g} | {} | {} |\n", r.scene,
-                      r.primitives, r.iterations, name, r.result.timing.median_ms,
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.2f} | {:.3f} | {} | {} | {:.3g} | {} | {} |\n",
+                      r.scene, r.primitives, prune_name, r.iterations, name, r.result.timing.median_ms,
                       sphere_ms > 0 ? fmt::format("{:.2f}x", r.result.timing.median_ms / sphere_ms) : "-",
-                      r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations_in_bounds, r.counts.unconverged,
+                      r.counts.mean_evaluations_in_bounds, r.counts.mean_active_primitives,
+                      r.counts.mean_iterations_in_bounds, r.counts.unconverged,
                       r.accuracy.status_differs, r.accuracy.mean_depth_error / diag,
                       r.rel_error_vs_sphere >= 0 ? fmt::format("{:.4f}", r.rel_error_vs_sphere) : "-",
                       r.result.timing.field ? fmt::format("{:.0f}", field_ms) : "-");
-    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},\"{}\",\"{}\"\n",
+    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},\"{}\",\"{}\",{},{},{:.6f},{:.3f}\n",
                        r.scene, r.primitives, r.iterations, name, size.width, size.height, r.result.timing.median_ms,
                        r.result.timing.min_ms, r.result.timing.max_ms, o.repeat, r.counts.mean_evaluations,
                        r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations, r.counts.mean_iterations_in_bounds,
                        r.counts.hits, r.counts.misses, r.counts.unconverged, r.accuracy.status_differs,
                        r.accuracy.mean_depth_error / diag, r.accuracy.max_depth_error / diag, r.rel_error_vs_sphere,
-                       field_ms, info.name, info.driver);
+                       field_ms, info.name, info.driver, prune_name, render::scene_eval_name(r.result.eval),
+                       r.counts.mean_active_primitives, prune_ms);
     js.push_back({{"scene", r.scene}, {"primitives", r.primitives}, {"iterations", r.iterations}, {"method", name},
                   {"width", size.width}, {"height", size.height},
                   {"gpu_ms", {{"median", r.result.timing.median_ms}, {"min", r.result.timing.min_ms},
@@ -151,7 +168,9 @@ int run_bench(const BenchOptions& o) {
                                     {"mean_depth_error_rel_size", r.accuracy.mean_depth_error / diag},
                                     {"max_depth_error_rel_size", r.accuracy.max_depth_error / diag},
                                     {"depth_error_sum_vs_sphere", r.rel_error_vs_sphere}}},
-                  {"field_build_ms", field_ms}, {"device", info.name}, {"driver", info.driver}});
+                  {"field_build_ms", field_ms}, {"device", info.name}, {"driver", info.driver},
+                  {"prune", {{"requested", r.prune}, {"eval", render::scene_eval_name(r.result.eval)},
+                             {"mean_active_primitives", r.counts.mean_active_primitives}, {"build_ms", prune_ms}}}});
   }
   std::fwrite(md.data(), 1, md.size(), stdout);
   if (!o.csv.empty()) io::write_text_file(o.csv, csv);
@@ -178,6 +197,7 @@ void add_bench_command(CLI::App& app, Run& run) {
   cmd->add_option("--markdown", o->markdown, "write the table as markdown");
   cmd->add_option("--field-res", o->field.resolution, "quadric field: grid points along the longest axis")->capture_default_str();
   cmd->add_option("--field-rays", o->field.rays, "quadric field: rays per grid point")->capture_default_str();
+  add_prune_options(*cmd, o->prune, true);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_bench(*o); }; });
 }

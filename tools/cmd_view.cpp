@@ -23,6 +23,7 @@ namespace {
 struct ViewOptions {
   std::string scene, method = "enhanced", size = "640x480", screenshot;
   int iterations = 64, frames = 0;
+  PruneCli prune;
   EngineOptions engine;
 };
 
@@ -65,9 +66,11 @@ int run_view(const ViewOptions& o) {
     io::check_output_path(o.screenshot);
   }
   const scene::Scene sc = scene::load_scene(o.scene);
-  const render::SceneShader shader = render::scene_shader(sc);
+  const bool prune = parse_prune_modes(o.prune.modes).front();
+  const render::SceneShader shader = render::scene_shader(sc, prune_options(o.prune, prune));
   render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.method = *first;
+  settings.prune = prune;
   render::validate(settings);
 
   const engine::WindowSystem windows;
@@ -126,6 +129,7 @@ void add_view_command(CLI::App& app, Run& run) {
   cmd->add_option("--iterations", o->iterations, "iteration limit per ray")->capture_default_str();
   cmd->add_option("--frames", o->frames, "quit after this many frames (0: run until closed)");
   cmd->add_option("--screenshot", o->screenshot, "write the last frame to this .png when quitting");
+  add_prune_options(*cmd, o->prune);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_view(*o); }; });
 }
