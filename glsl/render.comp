@@ -40,7 +40,7 @@ layout(push_constant, std430) uniform RenderPush {
 layout(set = 0, binding = QT_BINDING_COLOR, rgba8) uniform writeonly image2D color_image;
 layout(set = 0, binding = QT_BINDING_AOV, rgba32f) uniform writeonly image2D aov_image;
 layout(set = 0, binding = QT_BINDING_NORMAL, rgba32f) uniform writeonly image2D normal_image;
-#ifdef QT_PRUNE
+#if defined(QT_PRUNE) || defined(QT_GUARDS)
 layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D leaves_image;
 #endif
 
@@ -140,7 +140,7 @@ void main() {
     float depth = on_surface ? result.t : QT_INF;
     imageStore(aov_image, texel,
                vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
-#ifdef QT_PRUNE
+#if defined(QT_PRUNE) || defined(QT_GUARDS)
     // The leaves the tracer's evaluations went through (normals and colour below are not counted);
     // like the normals, only in the frame that writes the outputs (the trace is the same).
     if ((params.control.y & (QT_FLAG_NORMALS | QT_FLAG_SHADE)) != 0u)

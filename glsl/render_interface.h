@@ -17,8 +17,9 @@
 #define QT_BINDING_FIELD 3   // quadric methods: rgba32f 3D storage image, the quadric field (read only)
 #define QT_BINDING_FIELD_PARAMS 4  // quadric methods: uniform buffer FieldParams
 
-// The pruned scene (QT_PRUNE; prune/tape.glsl, docs/pruning.md), in every pass that evaluates the
-// scene: uniform texel buffers of R32G32B32A32_UINT (layout: prune/tape_interface.h).
+// The pruned scene (QT_PRUNE: prune/tape.glsl; QT_GUARDS: prune/guards.glsl; docs/pruning.md), in
+// every pass that evaluates the scene: uniform texel buffers of R32G32B32A32_UINT (layout:
+// prune/tape_interface.h): the cell table, and the tape (or, for guards, the trees' masks).
 #define QT_BINDING_SCENE_CELLS 8
 #define QT_BINDING_SCENE_TAPE 9
 // Render pass with QT_PRUNE: r32f storage image, the leaves evaluated along the ray (the sum over its

@@ -36,6 +36,23 @@
 #undef rvec3
 #undef rvec2
 #undef real
+#elif defined(QT_GUARDS)
+// Guarded inline code (docs/pruning.md): the generated scene.glsl with guards, in float32 only.
+#define real float
+#define rvec2 vec2
+#define rvec3 vec3
+#define rmat3 mat3
+#define R(x) real(x)
+#include "scene_grid.glsl"
+#include "prune/guards.glsl"
+#define QT_SCENE_COLOR 1
+#include "scene.glsl"
+#undef QT_SCENE_COLOR
+#undef R
+#undef rmat3
+#undef rvec3
+#undef rvec2
+#undef real
 #else
 
 #define real float

@@ -58,7 +58,7 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   std::unique_ptr<SceneBuffers> buffers;
   if (eval != SceneEval::inline_glsl) {
     SceneBuffers::add_bindings(desc);
-    buffers = std::make_unique<SceneBuffers>(ctx, *scene_tape(scene, eval));
+    buffers = SceneBuffers::for_eval(ctx, scene, eval);
   }
   Passes passes;
   auto make = [&](const char* define) {
@@ -127,7 +127,8 @@ QuadricField::~QuadricField() = default;
 
 std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
                                                const RenderSettings& settings) {
-  return std::make_shared<QuadricField>(ctx, scene, settings.field, scene_eval(scene, settings.prune, false));
+  return std::make_shared<QuadricField>(ctx, scene, settings.field,
+                                        scene_eval(scene, settings.prune, false, settings.prune_mode));
 }
 
 }  // namespace qtrace::render

@@ -67,7 +67,7 @@ struct Renderer::Impl {
     using namespace engine;
     if (settings.width == 0 || settings.height == 0) throw std::invalid_argument("render: empty image");
     if (settings.tile == 0) throw std::invalid_argument("render: tile size 0");
-    eval = scene_eval(scene, settings.prune, is_ground_truth(settings.method));
+    eval = scene_eval(scene, settings.prune, is_ground_truth(settings.method), settings.prune_mode);
     float64 = is_ground_truth(settings.method) && settings.allow_float64 && ctx.info().float64 &&
               eval == SceneEval::inline_glsl;
 
@@ -91,10 +91,8 @@ struct Renderer::Impl {
       desc.bindings.push_back({QT_BINDING_FIELD, vk::DescriptorType::eStorageImage});
       desc.bindings.push_back({QT_BINDING_FIELD_PARAMS, vk::DescriptorType::eUniformBuffer});
     }
-    if (eval != SceneEval::inline_glsl) {
-      SceneBuffers::add_bindings(desc);
-      desc.bindings.push_back({QT_BINDING_LEAVES, vk::DescriptorType::eStorageImage});
-    }
+    if (eval != SceneEval::inline_glsl) SceneBuffers::add_bindings(desc);
+    if (counts_leaves()) desc.bindings.push_back({QT_BINDING_LEAVES, vk::DescriptorType::eStorageImage});
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
                            spec_float(QT_SPEC_ENHANCED_OMEGA, settings.enhanced_omega)};
@@ -112,12 +110,17 @@ struct Renderer::Impl {
       pipeline->set_uniform_buffer(QT_BINDING_FIELD_PARAMS, field->params());
     }
     if (eval != SceneEval::inline_glsl) {
-      buffers = std::make_unique<SceneBuffers>(ctx, *scene_tape(scene, eval));
+      buffers = SceneBuffers::for_eval(ctx, scene, eval);
       buffers->bind(*pipeline);
-      leaves = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32Sfloat});
-      pipeline->set_storage_image(QT_BINDING_LEAVES, *leaves);
+      if (counts_leaves()) {
+        leaves = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32Sfloat});
+        pipeline->set_storage_image(QT_BINDING_LEAVES, *leaves);
+      }
     }
   }
+
+  // Pruned evaluations count the leaves of the cell trees they use.
+  bool counts_leaves() const { return eval != SceneEval::inline_glsl; }
 
   gpu::RenderParams params() const {
     const CameraBasis cam = camera_basis(settings.camera);

@@ -27,6 +27,12 @@ SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options)
       const auto start = std::chrono::steady_clock::now();
       p->tape = scene::make_tape(pruned);
       p->tape_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      if (!s.glsl.empty()) {
+        scene::EmitOptions guards;
+        guards.guards = true;
+        p->guard_glsl = scene::emit_glsl(scene, nullptr, guards);
+        p->masks = scene::make_guard_masks(pruned);
+      }
       s.prune = std::move(p);
     }
     if (s.glsl.empty()) s.full_tape = std::make_shared<scene::Tape>(scene::make_tape(pruned, true));
@@ -39,12 +45,16 @@ const char* scene_eval_name(SceneEval e) {
     case SceneEval::inline_glsl: return "inline";
     case SceneEval::pruned: return "pruned";
     case SceneEval::full_tape: return "full-tape";
+    case SceneEval::guarded: return "guarded";
   }
   return "?";
 }
 
-SceneEval scene_eval(const SceneShader& s, bool prune, bool ground_truth) {
-  if (prune && !ground_truth && s.prune) return SceneEval::pruned;
+SceneEval scene_eval(const SceneShader& s, bool prune, bool ground_truth, PruneMode mode) {
+  if (prune && !ground_truth && s.prune) {
+    if (mode == PruneMode::tape) return SceneEval::pruned;
+    if (!s.prune->guard_glsl.empty()) return SceneEval::guarded;
+  }
   return s.glsl.empty() ? SceneEval::full_tape : SceneEval::inline_glsl;
 }
 
@@ -53,6 +63,7 @@ const scene::Tape* scene_tape(const SceneShader& s, SceneEval e) {
     case SceneEval::inline_glsl: return nullptr;
     case SceneEval::pruned: return &s.prune->tape;
     case SceneEval::full_tape: return s.full_tape.get();
+    case SceneEval::guarded: return &s.prune->tape;  // its cell table
   }
   return nullptr;
 }
@@ -64,6 +75,12 @@ void add_scene_source(engine::CompileRequest& r, const SceneShader& s, SceneEval
   }
   const scene::Tape* tape = scene_tape(s, e);
   if (!tape) throw std::logic_error("add_scene_source: no tape for this evaluation");
+  r.virtual_files["scene_grid.glsl"] = tape->grid_glsl;
+  if (e == SceneEval::guarded) {
+    r.defines.emplace_back("QT_GUARDS", "1");
+    r.virtual_files["scene.glsl"] = s.prune->guard_glsl;
+    return;
+  }
   r.defines.emplace_back("QT_PRUNE", "1");
   if (e == SceneEval::full_tape) r.defines.emplace_back("QT_TAPE_UNPRUNED", "1");
   r.virtual_files["scene_tape.glsl"] = tape->glsl;

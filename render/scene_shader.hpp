@@ -14,6 +14,10 @@
 
 namespace qtrace::render {
 
+// How the pruned scene reaches the shader (docs/pruning.md compares the two on lavapipe): a
+// per-cell instruction tape and its interpreter, or the inlined scene with per-primitive guards.
+enum class PruneMode { tape, guards };
+
 // Scenes with more primitives are not inlined as GLSL: compiling and JIT-compiling the inlined
 // code grows with the scene (4096 spheres: 21 s of pipeline creation and 15 s of JIT on lavapipe),
 // so their whole-scene evaluation runs the tape interpreter on the full expression instead.
@@ -37,6 +41,10 @@ struct ScenePrune {
   scene::PruneStats stats;       // the CPU build (host time)
   scene::Tape tape;              // every cell's pruned tree
   double tape_ms = 0;            // encoding the tapes (host time)
+  // The guards candidate (PruneMode::guards), for scenes that are inlined: the inline code with
+  // guards, and the masks of the trees.
+  std::string guard_glsl;
+  scene::GuardMasks masks;
 };
 
 struct SceneShader {
@@ -56,13 +64,15 @@ enum class SceneEval {
   inline_glsl,  // the generated scene.glsl: every primitive, inlined
   pruned,       // the tape interpreter on the pruned tree of each point's cell
   full_tape,    // the tape interpreter on the whole expression (scenes too large to inline)
+  guarded,      // the inlined scene with each primitive guarded by its cell's mask (a candidate)
 };
-const char* scene_eval_name(SceneEval e);  // "inline", "pruned", "full-tape"
+const char* scene_eval_name(SceneEval e);  // "inline", "pruned", "full-tape", "guarded"
 
 // The evaluation a pass uses: the ground truth and unpruned renders evaluate the whole scene
 // (inlined where it can be, so the ground truth stays independent of the pruning code), the others
-// the pruned tape when it was built and `prune` is on.
-SceneEval scene_eval(const SceneShader& scene, bool prune, bool ground_truth);
+// the pruned scene when it was built and `prune` is on: the tape, or the guarded inline code
+// (guards, where the scene is inlined).
+SceneEval scene_eval(const SceneShader& scene, bool prune, bool ground_truth, PruneMode mode = PruneMode::tape);
 
 // Adds what a shader including scene_api.glsl needs for `eval`: its defines and virtual files.
 void add_scene_source(engine::CompileRequest& request, const SceneShader& scene, SceneEval eval);

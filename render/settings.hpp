@@ -7,6 +7,7 @@
 #include <string>
 
 #include "render/method.hpp"
+#include "render/scene_shader.hpp"
 #include "scenegen/scene.hpp"
 
 namespace qtrace::render {
@@ -43,6 +44,7 @@ struct RenderSettings {
   float enhanced_omega = 0.95f;       // enhanced sphere tracing (Balint & Valasek 2018)
   bool allow_float64 = true;          // the ground truth runs in float64 when the device has shaderFloat64
   bool prune = true;                  // --prune: evaluate each cell's pruned scene (not the ground truth)
+  PruneMode prune_mode = PruneMode::tape;  // --prune-mode: how (docs/pruning.md)
   FieldSettings field;                // the quadric methods' field
 };
 

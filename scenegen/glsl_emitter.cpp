@@ -60,14 +60,38 @@ std::uint64_t fnv1a(std::string_view text) {
   return h;
 }
 
+// The operand that leaves node i's parent operator unchanged: -1 for -inf (intersections and the
+// first operand of differences), +1 for +inf (the others, which take the minimum of their children).
+int neutral_sign(const Scene& s, int i) {
+  const Node& n = s.nodes[static_cast<std::size_t>(i)];
+  if (n.parent < 0) return 1;
+  const Node& p = s.nodes[static_cast<std::size_t>(n.parent)];
+  switch (p.kind) {
+    case NodeKind::intersection:
+    case NodeKind::smooth_intersection: return -1;
+    case NodeKind::difference:
+    case NodeKind::smooth_difference: return p.children.front() == i ? -1 : 1;
+    default: return 1;
+  }
+}
+
 class Emitter {
  public:
-  explicit Emitter(const Scene& scene) : s_(scene), point_(scene.nodes.size()), color_(scene.nodes.size()) {}
+  Emitter(const Scene& scene, const EmitOptions& options)
+      : s_(scene), options_(options), point_(scene.nodes.size()), color_(scene.nodes.size()),
+        bit_(guard_bits(scene)) {
+    guard_bits(scene, &bits_);
+  }
 
   // The body of sdf() (color = false) or of sdf_color() (color = true).
   std::string function(bool color) {
     out_.clear();
     color_mode_ = color;
+    if (options_.guards) {
+      // The cell's mask of needed nodes, 128 bits per texel (glsl/prune/guards.glsl).
+      line("uint qg_tree = qt_guard_tree(p);");
+      for (int w = 0; w < (bits_ + 127) / 128; ++w) line(fmt::format("uvec4 qg{} = qt_guard_texel(qg_tree, {});", w, w));
+    }
     // Iterative depth-first walk: point lines on entry (pre-order), value lines on exit.
     std::vector<std::pair<int, std::size_t>> stack;
     enter(0);
@@ -89,10 +113,20 @@ class Emitter {
 
  private:
   const Scene& s_;
+  EmitOptions options_;
   std::vector<std::string> point_;  // per node: the variable with the point its children see
   std::vector<std::string> color_;  // per node (colour pass): its colour expression
+  std::vector<int> bit_;            // per node: its guard bit, or -1
+  int bits_ = 0;
   std::string out_;
   bool color_mode_ = false;
+
+  // The test of node i's guard bit, and its neutral value.
+  std::string guard(int i) const {
+    const int bit = bit_[static_cast<std::size_t>(i)];
+    return fmt::format("(qg{}[{}] & {}u) != 0u", bit / 128, (bit / 32) % 4, 1u << (bit % 32));
+  }
+  std::string neutral(int i) const { return neutral_sign(s_, i) < 0 ? "-QT_GUARD_INF" : "QT_GUARD_INF"; }
 
   void line(const std::string& text) {
     out_ += "    ";
@@ -207,7 +241,15 @@ class Emitter {
       case NodeKind::cylinder:
       case NodeKind::cone:
       case NodeKind::torus:
-      case NodeKind::plane: line(fmt::format("real {} = {};", name, primitive(n))); break;
+      case NodeKind::plane: {
+        if (!options_.guards) {
+          line(fmt::format("real {} = {};", name, primitive(n)));
+          break;
+        }
+        line(fmt::format("real {} = {};", name, neutral(i)));
+        line(fmt::format("if ({}) {} = {};", guard(i), name, primitive(n)));
+        break;
+      }
       case NodeKind::union_: fold_line(name, t, min2, same); break;
       case NodeKind::intersection:
       case NodeKind::difference: fold_line(name, t, max2, same); break;
@@ -238,6 +280,9 @@ class Emitter {
         });
         break;
     }
+    // A guarded operand that no needed primitive is below gets the neutral value (primitives above).
+    if (options_.guards && !is_primitive(n.kind) && bit_[static_cast<std::size_t>(i)] >= 0)
+      line(fmt::format("{} = {} ? {} : {};", name, guard(i), name, neutral(i)));
     if (color_mode_) leave_color(i, t);
   }
 
@@ -282,11 +327,23 @@ class Emitter {
 
 }  // namespace
 
-std::string emit_glsl(const Scene& scene, EmitStats* stats) {
+std::vector<int> guard_bits(const Scene& scene, int* count) {
+  std::vector<int> bit(scene.nodes.size(), -1);
+  int next = 0;
+  for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
+    const Node& n = scene.nodes[i];
+    const bool operand = n.parent >= 0 && scene.nodes[static_cast<std::size_t>(n.parent)].children.size() >= 2;
+    if (is_primitive(n.kind) || operand) bit[i] = next++;
+  }
+  if (count) *count = next;
+  return bit;
+}
+
+std::string emit_glsl(const Scene& scene, EmitStats* stats, const EmitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (scene.nodes.empty()) throw std::invalid_argument("emit_glsl: the scene has no nodes");
 
-  Emitter emitter(scene);
+  Emitter emitter(scene, options);
   std::string body;
   body += "real sdf(rvec3 p) {\n";
   body += emitter.function(false);
@@ -311,6 +368,7 @@ std::string emit_glsl(const Scene& scene, EmitStats* stats) {
                      format_double(b.lo.z), format_double(b.hi.x), format_double(b.hi.y), format_double(b.hi.z));
   out += "// Include through scene_api.glsl only: it defines real, rvec2, rvec3, rmat3, R() and\n";
   out += "// QT_SCENE_COLOR, and includes this file once per precision.\n";
+  if (options.guards) out += "// Guarded by the pruning grid's masks (glsl/prune/guards.glsl): float32 only.\n";
   for (const std::string& f : glsl_library_files(scene)) out += "#include \"" + f + "\"\n";
   out += "\n";
   out += body;

@@ -31,7 +31,21 @@ struct EmitStats {
   int operators = 0;          // operator and transform nodes
 };
 
-std::string emit_glsl(const Scene& scene, EmitStats* stats = nullptr);
+// With guards (one of the pruning candidates measured in docs/pruning.md), every primitive, and every
+// node that is an operand of an operator with several operands, is guarded by its bit in the cell's
+// mask of needed nodes (a node is needed where a primitive below it is): a primitive becomes
+// `real nX = <+-inf>; if (<bit>) nX = <primitive>;`, another node `real nX = <bit> ? <value> : <+-inf>;`,
+// where the infinity is the neutral operand of the operator the node feeds, so that a dropped
+// subtree changes nothing. The masks come from glsl/prune/guards.glsl; float32 only.
+struct EmitOptions {
+  bool guards = false;
+};
+
+std::string emit_glsl(const Scene& scene, EmitStats* stats = nullptr, const EmitOptions& options = {});
+
+// The guard bit of each node (EmitOptions::guards): primitives and operands of operators with several
+// operands, numbered in pre-order; -1 for the other nodes. `count` receives the number of bits.
+std::vector<int> guard_bits(const Scene& scene, int* count = nullptr);
 
 // The glsl/ library files the generated text includes, sorted (e.g. {"sdf/box.glsl", "sdf/sphere.glsl"}).
 std::vector<std::string> glsl_library_files(const Scene& scene);

@@ -24,8 +24,8 @@ namespace qtrace::scene {
 // ---- Limits (documented in docs/scene-format.md) ------------------------------------------------
 inline constexpr int kFormatVersion = 1;
 inline constexpr int kMaxDepth = 256;          // nodes on any root-to-leaf path (the root is depth 1)
-inline constexpr int kMaxPrimitives = 4096;    // primitives in one scene
-inline constexpr int kMaxNodes = 65536;        // nodes of all kinds in one scene
+inline constexpr int kMaxPrimitives = 32768;   // primitives in one scene (above 4096 the scene is not inlined as GLSL)
+inline constexpr int kMaxNodes = 131072;       // nodes of all kinds in one scene
 inline constexpr double kMaxMagnitude = 1e9;   // every number in a scene file: finite, |x| <= this
 inline constexpr std::size_t kMaxFileBytes = std::size_t{64} << 20;  // 64 MiB
 // JSON nesting (arrays and objects) allowed by the reader: a node costs two levels (the object

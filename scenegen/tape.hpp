@@ -28,7 +28,8 @@ struct Tape {
   TapeLayout layout;
   std::vector<std::uint32_t> cells;  // 4 words per cell, and one more entry for the full expression
   std::vector<std::uint32_t> texels; // 4 words per texel
-  std::string glsl;                  // scene_tape.glsl
+  std::string glsl;                  // scene_tape.glsl (includes scene_grid.glsl)
+  std::string grid_glsl;             // scene_grid.glsl: the grid's constants, for the cell lookup
   std::size_t instructions = 0;      // over every stored tree
   std::size_t bytes() const { return 4 * (cells.size() + texels.size()); }
   std::size_t texel_count() const { return texels.size() / 4; }
@@ -38,5 +39,14 @@ struct Tape {
 // interpreter then evaluates the whole scene, for scenes too large to inline as GLSL). Throws
 // std::length_error when a tree needs more stack than the interpreter has (16 slots).
 Tape make_tape(const PrunedScene& pruned, bool unpruned = false);
+
+// For guarded inline code (glsl_emitter.hpp, EmitOptions::guards): per stored tree, the mask of the
+// primitives it keeps (bit = the primitive's index in the scene's pre-order), 128 bits per texel.
+// The cell table's w component is the cell's tree (make_tape).
+struct GuardMasks {
+  int texels_per_tree = 1;
+  std::vector<std::uint32_t> texels;  // 4 words per texel
+};
+GuardMasks make_guard_masks(const PrunedScene& pruned);
 
 }  // namespace qtrace::scene

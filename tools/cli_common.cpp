@@ -77,6 +77,16 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
                  "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
                  "outweighs what pruning saves there)")
       ->capture_default_str();
+  cmd.add_option("--prune-mode", prune.mode,
+                 "how the pruned scene reaches the shader: 'tape' (per-cell instruction tapes and an interpreter) or "
+                 "'guards' (the inlined scene, each primitive guarded by its cell's mask; scenes that are inlined only)")
+      ->capture_default_str();
+}
+
+render::PruneMode parse_prune_mode(const PruneCli& prune) {
+  if (prune.mode == "tape") return render::PruneMode::tape;
+  if (prune.mode == "guards") return render::PruneMode::guards;
+  throw UsageError("--prune-mode: 'tape' or 'guards', got '" + prune.mode + "'");
 }
 
 std::vector<bool> parse_prune_modes(const std::string& text, bool list) {

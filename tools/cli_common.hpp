@@ -45,10 +45,13 @@ struct PruneCli {
   std::string modes = "on";
   int resolution = render::kDefaultPruneResolution;
   int min_primitives = render::PruneOptions{}.min_primitives;
+  std::string mode = "tape";
 };
 void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list = false);
 // The modes asked for (true = on), each once; throws UsageError for anything else.
 std::vector<bool> parse_prune_modes(const std::string& text, bool list = false);
+// --prune-mode tape|guards.
+render::PruneMode parse_prune_mode(const PruneCli& prune);
 // What scene_shader builds for them; throws UsageError for values outside their ranges.
 render::PruneOptions prune_options(const PruneCli& prune, bool build);
 

@@ -81,6 +81,7 @@ int run_bench(const BenchOptions& o) {
     const render::SceneShader shader = render::scene_shader(sc, prune_opts);
     shaders.push_back(std::make_shared<render::SceneShader>(shader));
     render::RenderSettings s = scene_settings(sc, size, 1000);
+    s.prune_mode = parse_prune_mode(o.prune);
     s.shade = false;
     s.field = o.field;
     s.method = render::Method::reference;

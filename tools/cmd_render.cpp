@@ -111,6 +111,7 @@ int run_render(const RenderOptions& o) {
   if (o.fov != 0) settings.camera.fov_y_deg = o.fov;
   settings.shade = !o.color.empty();
   settings.prune = prune;
+  settings.prune_mode = parse_prune_mode(o.prune);
   settings.field = o.field;
   settings.field.distance_unit = render::parse_field_unit(o.field_unit);
   render::validate(settings.field);

@@ -71,6 +71,7 @@ int run_view(const ViewOptions& o) {
   render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.method = *first;
   settings.prune = prune;
+  settings.prune_mode = parse_prune_mode(o.prune);
   render::validate(settings);
 
   const engine::WindowSystem windows;

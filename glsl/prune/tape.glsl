@@ -17,26 +17,9 @@
 #ifndef QT_PRUNE_TAPE_GLSL
 #define QT_PRUNE_TAPE_GLSL
 
-#include "render_interface.h"
-#include "tape_interface.h"
+#include "grid.glsl"
 
-layout(set = 0, binding = QT_BINDING_SCENE_CELLS) uniform usamplerBuffer qt_scene_cells;
 layout(set = 0, binding = QT_BINDING_SCENE_TAPE) uniform usamplerBuffer qt_scene_tape;
-
-uint qt_leaf_evaluations = 0u;
-
-// The cell-table entry for p: its grid cell's, or the full expression's outside the grid.
-int qt_tape_entry(vec3 p) {
-#ifdef QT_TAPE_UNPRUNED
-    return QT_TAPE_FULL_ENTRY;
-#else
-    vec3 g = (p - QT_TAPE_GRID_LO) * QT_TAPE_GRID_INV_CELL;
-    // Written so that NaN coordinates fail the test too.
-    if (!(all(greaterThanEqual(g, vec3(0.0))) && all(lessThan(g, vec3(QT_TAPE_GRID_RES))))) return QT_TAPE_FULL_ENTRY;
-    ivec3 i = min(ivec3(g), QT_TAPE_GRID_RES - 1);
-    return (i.z * QT_TAPE_GRID_RES.y + i.y) * QT_TAPE_GRID_RES.x + i.x;
-#endif
-}
 
 // The distance of one leaf in its own frame (q); prm.xyz holds its parameters (tape_interface.h).
 float qt_tape_leaf(uint kind, uint axis, vec3 q, vec4 prm) {

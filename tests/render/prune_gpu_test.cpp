@@ -132,6 +132,16 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
       EXPECT_LE(worst, 1e-5 * sc.bounds.diagonal());
       EXPECT_LE(acc_on.false_misses, acc_off.false_misses);
       EXPECT_LT(counts.mean_active_primitives, sc.primitive_count);
+      if (method != render::Method::sphere) continue;
+      // The other candidate, guarded inline code, gives the unpruned image exactly: it computes the
+      // same expressions, with neutral operands where the cell's mask says a subtree is not needed.
+      s.prune_mode = render::PruneMode::guards;
+      const auto guarded = render::Renderer(ctx(), shader, s).render();
+      s.prune_mode = render::PruneMode::tape;
+      ASSERT_EQ(guarded.eval, render::SceneEval::guarded);
+      EXPECT_EQ(guarded.images.aov, off.images.aov);
+      EXPECT_NEAR(render::count_rays(guarded.images, sc.primitive_count).mean_active_primitives,
+                  counts.mean_active_primitives, 0.5);
     }
   }
 }
