@@ -203,6 +203,8 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
     }
   }
   std::sort(L.kinds.begin(), L.kinds.end());
+  L.flat_min = e.nodes.front().op == ExprOp::leaf ||
+               (e.nodes.front().op == ExprOp::min && e.nodes.size() == e.nodes.front().children.size() + 1);
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
 
   // The programs of the trees the cells use (all of them, or only the full one), one after the other.
@@ -297,6 +299,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   out += fmt::format("#define QT_TAPE_K_TEXEL {}\n#define QT_TAPE_COLOR_TEXEL {}\n", L.k_texel, L.color_texel);
   out += fmt::format("#define QT_TAPE_STACK {}\n#define QT_TAPE_SMOOTH {}\n#define QT_TAPE_MERGE_ONLY {}\n", L.stack,
                      L.smooth ? 1 : 0, merge_only ? 1 : 0);
+  out += fmt::format("#define QT_TAPE_FLAT_MIN {}\n", L.flat_min ? 1 : 0);
   out += stack_macros(L);
   for (std::size_t i = 0; i < L.kinds.size(); ++i)
     out += fmt::format("#define QT_TAPE_KIND_{} {}u\n", upper(keyword(L.kinds[i])), i + 1);

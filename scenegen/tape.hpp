@@ -21,6 +21,7 @@ struct TapeLayout {
   int stack = 1;           // stack slots the deepest tree needs
   int merges = 0;          // merge steps per instruction (the most any leaf needs, at most QT_TAPE_MAX_MERGES)
   bool smooth = false;     // smin / smax merges occur
+  bool flat_min = false;   // the expression is one min over leaves (every tree then is too)
   std::vector<NodeKind> kinds;  // the leaf kinds that occur; kind code = index + 1
 };
 

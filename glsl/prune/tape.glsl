@@ -109,6 +109,17 @@ float qt_tape_eval(vec3 p, const bool want_color, out vec3 color) {
 #endif
         vec4 prm = vec4(uintBitsToFloat(t1.xyz), 0.0);
         float leaf = scale * qt_tape_leaf(kind, (ctrl >> QT_TAPE_AXIS_SHIFT) & 3u, q, prm) + uintBitsToFloat(t1.w);
+#if QT_TAPE_FLAT_MIN
+        // The scene is one min over leaves: every instruction merges its leaf with min (the colour is
+        // the first minimum's).
+        if (want_color && (i == 0u || leaf < qs0)) {
+#if QT_TAPE_COLOR_TEXEL >= 0
+            qc0 = uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz);
+#endif
+        }
+        qs0 = i == 0u ? leaf : min(qs0, leaf);
+    }
+#else
 #if QT_TAPE_MERGE_ONLY
         if (kind != 0u)
 #endif
@@ -124,6 +135,7 @@ float qt_tape_eval(vec3 p, const bool want_color, out vec3 color) {
         QT_TAPE_MERGES
         if (want_color && ((ctrl >> QT_TAPE_RESET_BIT) & 1u) != 0u) qe0 = qs0;
     }
+#endif
     color = qc0;
     return qs0;
 }
