@@ -1,6 +1,5 @@
 #include "json_reader.hpp"
 
-#include <charconv>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -64,6 +63,7 @@ class Parser {
   std::size_t pos_ = 0;
   int line_ = 1, col_ = 1;
   std::vector<std::string> path_;
+  int values_ = 0;  // values read so far (kMaxValues)
 
   bool at_end() const { return pos_ >= s_.size(); }
   char peek() const { return s_[pos_]; }
@@ -89,13 +89,7 @@ class Parser {
   }
   [[noreturn]] void fail(std::string_view message) const { fail_at(line_, col_, message); }
 
-  std::string describe_here() const {
-    if (at_end()) return "end of file";
-    const unsigned char c = static_cast<unsigned char>(peek());
-    if (c >= 0x20 && c < 0x7f) return fmt::format("'{}'", static_cast<char>(c));
-    if (c == '\n') return "end of line";
-    return fmt::format("byte 0x{:02x}", c);
-  }
+  std::string describe_here() const { return detail::describe_character(s_.substr(pos_)); }
 
   void skip_ws() {
     while (!at_end()) {
@@ -113,6 +107,11 @@ class Parser {
   Value value(int depth) {
     skip_ws();
     if (at_end()) fail("unexpected end of file: expected a value");
+    // Counted before the value is built: a huge flat file stops here, with little memory spent.
+    if (++values_ > kMaxValues) {
+      fail(fmt::format("more than {} JSON values in the file (the limit: {} per node at the {}-node limit)", kMaxValues,
+                       kMaxValues / kMaxNodes, kMaxNodes));
+    }
     Value v;
     v.line = line_;
     v.col = col_;
@@ -197,6 +196,12 @@ class Parser {
       return;
     }
     for (;;) {
+      if (v.items.size() >= static_cast<std::size_t>(kMaxArrayElements)) {
+        skip_ws();
+        fail(fmt::format("an array of more than {} elements (the limit; a \"children\" array is the longest a scene "
+                         "needs)",
+                         kMaxArrayElements));
+      }
       path_.push_back(std::to_string(v.items.size()));
       v.items.push_back(value(depth + 1));
       path_.pop_back();
@@ -285,8 +290,10 @@ class Parser {
         return out;
       }
       if (static_cast<unsigned char>(c) < 0x20) {
-        fail(c == '\n' ? "unterminated string (a line break inside a string must be written \\n)"
-                       : "control character inside a string (escape it)");
+        fail(c == '\n' ? std::string("unterminated string (a line break inside a string must be written \\n)")
+                       : fmt::format("invalid {} in a string (control characters must be written as escapes, "
+                                     "e.g. \\u{:04x})",
+                                     describe_here(), static_cast<unsigned>(c)));
       }
       if (c != '\\') {
         out += c;
@@ -320,7 +327,14 @@ class Parser {
           append_utf8(out, cp);
           continue;
         }
-        default: fail(fmt::format("invalid escape \\{} in a string", describe_here()));
+        default: {
+          const unsigned char u = static_cast<unsigned char>(e);
+          fail(u >= 0x20 && u < 0x7f
+                   ? fmt::format("invalid escape \"\\{}\" in a string (the escapes are \\\" \\\\ \\/ \\b \\f \\n \\r \\t "
+                                 "and \\uXXXX)",
+                                 static_cast<char>(e))
+                   : fmt::format("invalid escape in a string: a backslash followed by {}", describe_here()));
+        }
       }
       advance();
     }
@@ -342,69 +356,33 @@ class Parser {
       if (!at_end() && peek() == 'I') fail_at(line, col, "-Infinity is not JSON: every number must be finite");
     }
     if (at_end() || !(peek() >= '0' && peek() <= '9')) fail(fmt::format("expected a digit, found {}", describe_here()));
-    const std::size_t int_start = pos_;
     if (peek() == '0') {
       advance();
       if (!at_end() && peek() >= '0' && peek() <= '9') fail_at(line, col, "numbers may not have leading zeros");
     } else {
       digits();
     }
-    const std::size_t int_len = pos_ - int_start;
-    std::size_t frac_start = pos_, frac_len = 0;
     if (!at_end() && peek() == '.') {
       advance();
-      frac_start = pos_;
-      frac_len = digits();
-      if (frac_len == 0) fail(fmt::format("expected a digit after '.', found {}", describe_here()));
+      if (digits() == 0) fail(fmt::format("expected a digit after '.', found {}", describe_here()));
     }
-    long long exponent = 0;
     if (!at_end() && (peek() == 'e' || peek() == 'E')) {
       advance();
-      bool negative = false;
-      if (!at_end() && (peek() == '+' || peek() == '-')) {
-        negative = peek() == '-';
-        advance();
-      }
-      const std::size_t exp_start = pos_;
+      if (!at_end() && (peek() == '+' || peek() == '-')) advance();
       if (digits() == 0) fail(fmt::format("expected a digit in the exponent, found {}", describe_here()));
-      for (std::size_t i = exp_start; i < pos_ && exponent < 100000; ++i) exponent = exponent * 10 + (s_[i] - '0');
-      if (negative) exponent = -exponent;
     }
+    // The grammar is checked; parse_decimal reads the value or rejects one a double cannot hold.
     const std::string_view literal = s_.substr(start, pos_ - start);
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(literal.data(), literal.data() + literal.size(), value);
-    if (ec == std::errc::result_out_of_range) {
-      // Overflow or underflow? The decimal exponent of the first non-zero digit decides.
-      long long magnitude = 0;
-      bool found = false;
-      for (std::size_t i = 0; i < int_len && !found; ++i) {
-        if (s_[int_start + i] != '0') {
-          magnitude = static_cast<long long>(int_len - i - 1) + exponent;
-          found = true;
-        }
-      }
-      for (std::size_t i = 0; i < frac_len && !found; ++i) {
-        if (s_[frac_start + i] != '0') {
-          magnitude = -static_cast<long long>(i + 1) + exponent;
-          found = true;
-        }
-      }
-      if (found && magnitude > 0) {
-        fail_at(line, col, fmt::format("number {} is too large (it would be infinite); every number must be finite",
-                                       detail::quote(literal)));
-      }
-      return 0.0;  // underflow: the nearest double is zero
-    }
-    if (ec != std::errc() || end != literal.data() + literal.size()) {
-      fail_at(line, col, fmt::format("invalid number {}", detail::quote(literal)));
-    }
-    return value;
+    return detail::parse_decimal(literal, SourceLoc{file_, line, col}, detail::shorten_path(path()));
   }
 };
 
 }  // namespace
 
 Value parse(std::string_view text, const std::string& file_name) {
+  if (text.size() > kMaxFileBytes) {
+    throw_input_error(SourceLoc{file_name, 0, 0}, fmt::format("the text is larger than {} MiB (the limit)", kMaxFileBytes >> 20));
+  }
   Parser parser(text, file_name);
   return parser.document();
 }

@@ -19,6 +19,8 @@
 
 #include <fmt/format.h>
 
+#include "scene_build.hpp"
+
 extern char** environ;
 
 namespace qtrace::scene {
@@ -47,14 +49,13 @@ std::optional<NodeKind> kind_from_keyword(std::string_view word) {
 
 // ---- Errors ----------------------------------------------------------------------------------------
 std::string format_error(const SourceLoc& loc, std::string_view message, std::string_view path) {
-  std::string out = loc.file;
+  // Every part may hold text from the file (or the file's own name): printable() escapes control
+  // characters, so the message is one line and nothing in it reaches the terminal as a command.
+  std::string out = detail::printable(loc.file);
   if (loc.line > 0) out += fmt::format(":{}:{}", loc.line, std::max(loc.col, 1));
   out += ": ";
-  out += message;
-  if (!path.empty()) out += fmt::format(" (at {})", path);
-  // One line, always: a message never spans lines even if a caller passed a newline.
-  std::replace(out.begin(), out.end(), '\n', ' ');
-  std::replace(out.begin(), out.end(), '\r', ' ');
+  out += detail::printable(message);
+  if (!path.empty()) out += fmt::format(" (at {})", detail::printable(path));
   return out;
 }
 

@@ -28,6 +28,22 @@ inline constexpr int kMaxPrimitives = 4096;    // primitives in one scene
 inline constexpr int kMaxNodes = 65536;        // nodes of all kinds in one scene
 inline constexpr double kMaxMagnitude = 1e9;   // every number in a scene file: finite, |x| <= this
 inline constexpr std::size_t kMaxFileBytes = std::size_t{64} << 20;  // 64 MiB
+// Values in one file, counted while parsing so that a huge but shallow file stops early instead of
+// building a tree first: JSON values, or .csg statements, arguments and values. 32 per node is
+// more than any valid scene at the node limit needs (a matrix node with a colour is 28 values).
+inline constexpr int kMaxValues = 32 * kMaxNodes;
+// Elements of one JSON array or .csg vector: the longest a valid scene needs is a "children"
+// array, which the node limit bounds.
+inline constexpr int kMaxArrayElements = kMaxNodes;
+// Transforms compose: the map from a node's frame to the scene's frame (the product of the
+// transforms from the root down to it) must scale by factors (its singular values) within
+// [kMinComposedScale, kMaxComposedScale] and stretch no direction more than kMaxComposedStretch
+// times another (a single matrix has the same stretch limit). float32 has about 7 significant
+// digits: beyond this range a subtree's own unit is lost next to the scene's, and the inverse maps
+// emitted for the GPU would leave float32's normal range.
+inline constexpr double kMinComposedScale = 1e-6;
+inline constexpr double kMaxComposedScale = 1e6;
+inline constexpr double kMaxComposedStretch = 1e6;
 // JSON nesting (arrays and objects) allowed by the reader: a node costs two levels (the object
 // and its "children" array), plus a few for the top level.
 inline constexpr int kMaxJsonNesting = 2 * kMaxDepth + 8;

@@ -1,7 +1,9 @@
 #include "scene_build.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -142,8 +144,53 @@ Bounded node_bounds(const Scene& s, const Node& n) {
   return {Aabb::everything(), 1.0};
 }
 
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dmat3& m) { return finite(m[0]) && finite(m[1]) && finite(m[2]); }
+
+// What a transform node's children see, composed from the root down. Each literal passes its own
+// checks, but products do not: five nested scales of 1e9 scale by 1e45, and a matrix of 1e-120 has
+// an inverse of 1e120 that float32 (and format_double) cannot hold.
+struct Composed {
+  glm::dmat3 to_scene{1.0};      // linear part of the map from this frame to the scene's frame
+  double distance_scale = 1.0;   // product of the distance scales above
+};
+
+Composed compose(const Node& n, const Composed& above) {
+  if (!is_transform(n.kind)) return above;
+  const PointTransform& xf = n.xf;
+  const Composed c{above.to_scene * xf.forward_linear, above.distance_scale * xf.distance_scale};
+  const std::string_view what = keyword(n.kind);
+  const glm::dvec3 sv = finite(c.to_scene) ? singular_values(c.to_scene) : glm::dvec3(kInf);
+  if (!(sv.x >= kMinComposedScale && sv.z <= kMaxComposedScale)) {
+    // A singular value below about 1e-150 of the largest underflows in A^T A and reads as 0.
+    const std::string smallest = sv.x > 0.0 ? fmt::format("{:.3g}", sv.x) : fmt::format("less than {:.3g}", 1e-150 * sv.z);
+    throw_input_error(n.loc,
+                      fmt::format("this {}, composed with the transforms above it, scales by {} to {:.3g} (the "
+                                  "singular values of the composed map); composed scales must lie within [{:g}, {:g}] "
+                                  "of the scene's units, so that float32 evaluation keeps its precision",
+                                  what, smallest, sv.z, kMinComposedScale, kMaxComposedScale),
+                      shorten_path(n.where));
+  }
+  if (!(sv.z <= kMaxComposedStretch * sv.x)) {
+    throw_input_error(n.loc,
+                      fmt::format("this {}, composed with the transforms above it, stretches one direction {:.3g} times "
+                                  "more than another (composed singular values {:.3g} to {:.3g}; at most {:g} is "
+                                  "allowed, so that float32 evaluation keeps its precision)",
+                                  what, sv.z / sv.x, sv.x, sv.z, kMaxComposedStretch),
+                      shorten_path(n.where));
+  }
+  // Implied by the range above; checked so that no literal of the generated code and no later
+  // formula meets an inverse or a distance scale that is infinite, zero or subnormal.
+  if (!finite(xf.linear) || !finite(xf.diagonal) || !finite(xf.offset) || !finite(xf.forward_offset) ||
+      !std::isnormal(xf.distance_scale) || !finite(glm::inverse(c.to_scene)) || !std::isnormal(c.distance_scale)) {
+    throw_input_error(n.loc, fmt::format("this {}, composed with the transforms above it, cannot be inverted", what),
+                      shorten_path(n.where));
+  }
+  return c;
+}
+
 int flatten(DraftNode& draft, int parent, int depth, const std::string& id, const glm::dvec3& inherited,
-            Scene& scene) {
+            const Composed& above, Scene& scene) {
   if (depth > kMaxDepth) {
     throw_input_error(draft.node.loc, fmt::format("nodes nested deeper than {} levels (the limit)", kMaxDepth),
                       shorten_path(draft.node.where));
@@ -164,8 +211,10 @@ int flatten(DraftNode& draft, int parent, int depth, const std::string& id, cons
     }
   }
   const glm::dvec3 color = scene.nodes[index].effective_color;
+  const Composed composed = compose(scene.nodes[index], above);
   for (std::size_t j = 0; j < draft.children.size(); ++j) {
-    const int child = flatten(draft.children[j], index, depth + 1, id + "_" + std::to_string(j), color, scene);
+    const int child =
+        flatten(draft.children[j], index, depth + 1, id + "_" + std::to_string(j), color, composed, scene);
     scene.nodes[index].children.push_back(child);
   }
   draft.children.clear();
@@ -186,7 +235,7 @@ void NodeCounter::add(const Node& node) {
 
 void finalize(DraftNode&& root, Scene& scene) {
   scene.nodes.clear();
-  flatten(root, -1, 1, "0", default_color(), scene);
+  flatten(root, -1, 1, "0", default_color(), Composed{}, scene);
 
   scene.primitive_count = 0;
   scene.operator_count = 0;
@@ -281,7 +330,7 @@ PointTransform make_scale(const glm::dvec3& s) {
 PointTransform make_affine(const glm::dmat3& a, const glm::dvec3& t, const SourceLoc& loc, const std::string& where) {
   if (a == glm::dmat3(1.0)) return make_translate(t);
   const glm::dvec3 sv = singular_values(a);
-  if (!(sv.x > 0.0) || !(sv.z / sv.x <= 1e6)) {
+  if (!(sv.x > 0.0) || !(sv.z / sv.x <= kMaxComposedStretch)) {
     throw_input_error(loc,
                       fmt::format("the matrix is singular or nearly so (singular values {:.3g}, {:.3g}, {:.3g}; the "
                                   "largest may be at most 1e6 times the smallest)",
@@ -304,7 +353,15 @@ PointTransform make_affine(const glm::dmat3& a, const glm::dvec3& t, const Sourc
   return xf;
 }
 
-glm::dvec3 singular_values(const glm::dmat3& a) {
+glm::dvec3 singular_values(const glm::dmat3& input) {
+  // A^T A squares the entries, and 1e-200 squared underflows: tiny or huge matrices are scaled by
+  // their largest entry first (others are not, so that their results stay bit-identical).
+  double largest = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) largest = std::max(largest, std::abs(input[i][j]));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return glm::dvec3(largest);
+  const double scale = largest < 1e-100 || largest > 1e100 ? largest : 1.0;
+  const glm::dmat3 a = input / scale;
   // Cyclic Jacobi on the symmetric B = A^T A; its eigenvalues are the squared singular values.
   const glm::dmat3 bm = glm::transpose(a) * a;
   double m[3][3];
@@ -336,7 +393,7 @@ glm::dvec3 singular_values(const glm::dmat3& a) {
   }
   double ev[3] = {std::max(m[0][0], 0.0), std::max(m[1][1], 0.0), std::max(m[2][2], 0.0)};
   std::sort(ev, ev + 3);
-  return {std::sqrt(ev[0]), std::sqrt(ev[1]), std::sqrt(ev[2])};
+  return scale * glm::dvec3(std::sqrt(ev[0]), std::sqrt(ev[1]), std::sqrt(ev[2]));
 }
 
 Aabb transform_box(const Aabb& box, const glm::dmat3& a, const glm::dvec3& t) {
@@ -357,27 +414,135 @@ Aabb transform_box(const Aabb& box, const glm::dmat3& a, const glm::dvec3& t) {
   return out;
 }
 
+// ---- Numbers ---------------------------------------------------------------------------------------
+double parse_decimal(std::string_view literal, const SourceLoc& loc, std::string_view path) {
+  const auto too_small = [&] {
+    throw_input_error(loc,
+                      fmt::format("number {} is too small to represent: it is not 0 but below {:g}, the smallest "
+                                  "normal double, so it would lose its digits (write 0 if zero is meant)",
+                                  quote(literal), std::numeric_limits<double>::min()),
+                      path);
+  };
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(literal.data(), literal.data() + literal.size(), value);
+  if (ec == std::errc() && end == literal.data() + literal.size()) {
+    if (value == 0.0 || std::isnormal(value)) return value;
+    too_small();
+  }
+  if (ec != std::errc::result_out_of_range) throw_input_error(loc, fmt::format("invalid number {}", quote(literal)), path);
+  // Out of range: the decimal exponent of the first non-zero digit says overflow or underflow.
+  const std::size_t e = literal.find_first_of("eE");
+  const std::string_view mantissa = literal.substr(0, e);
+  long long exponent = 0;
+  if (e != std::string_view::npos) {
+    std::size_t i = e + 1;
+    const bool negative = i < literal.size() && literal[i] == '-';
+    if (i < literal.size() && (literal[i] == '-' || literal[i] == '+')) ++i;
+    for (; i < literal.size() && exponent < 100000; ++i) exponent = exponent * 10 + (literal[i] - '0');
+    if (negative) exponent = -exponent;
+  }
+  const std::size_t dot = std::min(mantissa.find('.'), mantissa.size());
+  const std::size_t first = mantissa.find_first_of("123456789");
+  const long long magnitude =
+      first == std::string_view::npos ? 0
+      : first < dot                   ? static_cast<long long>(dot - first - 1) + exponent
+                                      : exponent - static_cast<long long>(first - dot);
+  if (magnitude > 0) {
+    throw_input_error(loc,
+                      fmt::format("number {} is too large (it would be infinite); every number must be finite",
+                                  quote(literal)),
+                      path);
+  }
+  too_small();
+  return 0.0;  // not reached
+}
+
 // ---- Message helpers -------------------------------------------------------------------------------
+namespace {
+
+// The length of the valid UTF-8 sequence at the start of s and its code point, or 0 when the first
+// byte does not start one (a stray continuation byte, an overlong form, a surrogate, > U+10FFFF,
+// a truncated sequence).
+std::size_t utf8_sequence(std::string_view s, char32_t* cp) {
+  const auto b = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
+  const unsigned char c = b(0);
+  std::size_t n = 0;
+  char32_t v = 0, min = 0;
+  if (c < 0x80) {
+    *cp = c;
+    return 1;
+  } else if ((c & 0xE0) == 0xC0) {
+    n = 2, v = c & 0x1F, min = 0x80;
+  } else if ((c & 0xF0) == 0xE0) {
+    n = 3, v = c & 0x0F, min = 0x800;
+  } else if ((c & 0xF8) == 0xF0) {
+    n = 4, v = c & 0x07, min = 0x10000;
+  } else {
+    return 0;
+  }
+  if (s.size() < n) return 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if ((b(i) & 0xC0) != 0x80) return 0;
+    v = (v << 6) | (b(i) & 0x3F);
+  }
+  if (v < min || v > 0x10FFFF || (v >= 0xD800 && v <= 0xDFFF)) return 0;
+  *cp = v;
+  return n;
+}
+
+// Code points that change how a terminal shows the rest of the line: C0, DEL, C1, and the
+// bidirectional and line-separator controls.
+bool is_control(char32_t cp) {
+  return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F) || cp == 0x061C || cp == 0x200E || cp == 0x200F ||
+         (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+}  // namespace
+
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    char32_t cp = 0;
+    const std::size_t n = utf8_sequence(text.substr(i), &cp);
+    if (n == 0) {
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(text[i]));
+      ++i;
+      continue;
+    }
+    if (is_control(cp)) {
+      out += cp < 0x80 ? fmt::format("\\x{:02x}", static_cast<unsigned>(cp)) : fmt::format("\\u{:04x}", static_cast<unsigned>(cp));
+    } else {
+      out.append(text.substr(i, n));
+    }
+    i += n;
+  }
+  return out;
+}
+
+std::string describe_character(std::string_view rest) {
+  if (rest.empty()) return "end of file";
+  if (rest.front() == '\n') return "end of line";
+  char32_t cp = 0;
+  if (utf8_sequence(rest, &cp) == 0) return fmt::format("byte 0x{:02x} (not UTF-8)", static_cast<unsigned char>(rest.front()));
+  if (cp >= 0x20 && cp < 0x7F) return fmt::format("'{}'", static_cast<char>(cp));
+  return fmt::format("character U+{:04X}", static_cast<unsigned>(cp));
+}
+
 std::string quote(std::string_view text) {
-  std::string out = "\"";
+  constexpr std::size_t kShown = 40;  // characters (UTF-8 lead bytes)
+  std::string inner;
   std::size_t shown = 0;
-  for (unsigned char ch : text) {
-    if (shown >= 40) {
-      out += "...";
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char ch = static_cast<unsigned char>(text[i]);
+    if ((ch & 0xC0) != 0x80 && shown++ == kShown) {
+      inner += "...";
       break;
     }
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += static_cast<char>(ch);
-    } else if (ch < 0x20 || ch == 0x7f) {
-      out += fmt::format("\\x{:02x}", ch);
-    } else {
-      out += static_cast<char>(ch);
-    }
-    if ((ch & 0xc0) != 0x80) ++shown;
+    if (ch == '"' || ch == '\\') inner += '\\';
+    inner += static_cast<char>(ch);
   }
-  out += '"';
-  return out;
+  return "\"" + printable(inner) + "\"";
 }
 
 std::string closest_word(std::string_view word, std::span<const std::string_view> candidates) {
@@ -409,12 +574,33 @@ std::string closest_word(std::string_view word, std::span<const std::string_view
 }
 
 std::string shorten_path(const std::string& path) {
-  std::vector<std::size_t> slashes;
-  for (std::size_t i = 0; i < path.size(); ++i)
-    if (path[i] == '/') slashes.push_back(i);
-  constexpr std::size_t kHead = 3, kTail = 6;
-  if (slashes.size() <= kHead + kTail + 1) return path;
-  return path.substr(0, slashes[kHead]) + "/..." + path.substr(slashes[slashes.size() - kTail]);
+  constexpr std::size_t kHead = 3, kTail = 6, kSegment = 40;
+  std::vector<std::string_view> segments;
+  const std::string_view p(path);
+  for (std::size_t i = 0; i < p.size();) {
+    const std::size_t next = std::min(p.find('/', i + 1), p.size());
+    segments.push_back(p.substr(i, next - i));  // with its leading '/'
+    i = next;
+  }
+  std::string out;
+  const auto add = [&](std::string_view seg) {
+    if (seg.size() <= kSegment + 1) {
+      out += seg;
+      return;
+    }
+    std::size_t cut = kSegment + 1;
+    while (cut > 1 && (static_cast<unsigned char>(seg[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
+    out += seg.substr(0, cut);
+    out += "...";
+  };
+  if (segments.size() <= kHead + kTail + 1) {
+    for (std::string_view seg : segments) add(seg);
+    return out;
+  }
+  for (std::size_t i = 0; i < kHead; ++i) add(segments[i]);
+  out += "/...";
+  for (std::size_t i = segments.size() - kTail; i < segments.size(); ++i) add(segments[i]);
+  return out;
 }
 
 }  // namespace qtrace::scene::detail

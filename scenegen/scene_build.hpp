@@ -49,12 +49,37 @@ glm::dvec3 singular_values(const glm::dmat3& a);
 // The box of {A p + t : p in box}; infinite sides stay infinite (0 * inf never occurs).
 Aabb transform_box(const Aabb& box, const glm::dmat3& a, const glm::dvec3& t);
 
+// ---- Numbers -------------------------------------------------------------------------------------
+// The double of a decimal literal that a reader has already checked against its grammar
+// ([-]digits[.digits][(e|E)[+|-]digits], digits possibly missing on one side of the '.'). Numbers
+// are read as what they are or rejected, never silently changed: a literal too large for a double
+// (it would be infinite), or one that is not zero but below the smallest normal double (it would
+// read as 0 or as a subnormal that has lost its digits), is an InputError at loc.
+double parse_decimal(std::string_view literal, const SourceLoc& loc, std::string_view path);
+
 // ---- Message helpers -----------------------------------------------------------------------------
-// "\"text\"" with control characters escaped and long text shortened, safe for one-line messages.
+// Text that did not come from qtrace (keys, strings, names and paths from a scene file, file names,
+// tool output) made safe to print on a terminal, so that it cannot move the cursor, set a window
+// title or fake a line of output. Escaped: C0 controls, DEL and C1 controls (U+0080..U+009F, which
+// some terminals obey as ESC sequences) as \xNN or \uNNNN; bidirectional controls and line
+// separators (U+061C, U+200E, U+200F, U+2028..U+202E, U+2066..U+2069) as \uNNNN; bytes that are not
+// valid UTF-8 as \xNN. Everything else, including non-ASCII letters, is kept. The result is valid
+// UTF-8 and printable(printable(x)) == printable(x), so format_error() can apply it to a whole
+// message that already holds quoted text. The one escaping function of the project: every other
+// helper here (quote) and format_error() go through it.
+std::string printable(std::string_view text);
+// The character at the start of `rest`, for "expected X, found Y" messages: "end of file", "end of
+// line", "'c'" (printable ASCII), "character U+00E9" (anything else, controls included) or
+// "byte 0xff (not UTF-8)".
+std::string describe_character(std::string_view rest);
+// "\"text\"" with quotes and backslashes escaped, printable() applied and text longer than 40
+// characters shortened with "...", for naming a value from the file inside a one-line message.
 std::string quote(std::string_view text);
 // The candidate closest to word by edit distance when it is close (<= 2 edits), else "".
 std::string closest_word(std::string_view word, std::span<const std::string_view> candidates);
-// JSON-pointer-like paths can get long in deep trees; keep messages to one readable line.
+// JSON-pointer-like paths can get long in deep trees or with long keys; keep messages to one
+// readable line: at most 10 segments (the first 3 and the last 6 around "..."), each cut to 40
+// characters.
 std::string shorten_path(const std::string& path);
 
 }  // namespace qtrace::scene::detail

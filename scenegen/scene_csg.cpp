@@ -7,7 +7,6 @@
 //   node      = ident "(" [ arg { "," arg } ] ")" ( ";" | "{" { statement } "}" )
 //   arg       = [ name "=" ] value                    name = ident | "$" ident
 //   value     = number | true | false | undef | string | "[" [ value { "," value } ] "]"
-#include <charconv>
 #include <cmath>
 #include <optional>
 
@@ -79,7 +78,7 @@ class Lexer {
       advance();
       return t;
     }
-    fail(t, fmt::format("unexpected character {}", describe(c)));
+    fail(t, fmt::format("unexpected {}", detail::describe_character(s_.substr(pos_))));
   }
 
   [[noreturn]] void fail(const Token& at, std::string_view message) const {
@@ -91,12 +90,6 @@ class Lexer {
   const std::string& file_;
   std::size_t pos_ = 0;
   int line_ = 1, col_ = 1;
-
-  static std::string describe(char c) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u < 0x7f) return fmt::format("'{}'", c);
-    return fmt::format("byte 0x{:02x}", u);
-  }
 
   void advance() {
     const char c = s_[pos_++];
@@ -142,7 +135,7 @@ class Lexer {
       const std::string word = ident();
       if (word == "inf") return -HUGE_VAL;
       if (word == "nan") return std::nan("");
-      fail(t, fmt::format("invalid number \"-{}\"", word));
+      fail(t, fmt::format("invalid number {}", detail::quote("-" + word)));
     }
     auto digits = [&] {
       std::size_t n = 0;
@@ -163,21 +156,9 @@ class Lexer {
       if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) advance();
       if (digits() == 0) fail(t, "invalid number: expected digits in the exponent");
     }
-    const std::string literal(s_.substr(start, pos_ - start));
-    // strtod would follow the C locale's decimal point; parse by hand through from_chars instead.
-    double value = 0.0;
-    const char* first = literal.data();
-    const bool negative = *first == '-';
-    if (negative) ++first;
-    const auto [end, ec] = std::from_chars(first, literal.data() + literal.size(), value);
-    if (ec == std::errc::result_out_of_range) {
-      // Too large is infinite (rejected later as non-finite); too small is zero.
-      const std::size_t e = literal.find_first_of("eE");
-      value = (e != std::string::npos && literal[e + 1] == '-') ? 0.0 : HUGE_VAL;
-    } else if (ec != std::errc() || end != literal.data() + literal.size()) {
-      fail(t, fmt::format("invalid number {}", detail::quote(literal)));
-    }
-    return negative ? -value : value;
+    // The grammar is checked; parse_decimal reads the value or rejects one a double cannot hold
+    // (0.<400 zeros>1 is too small, not infinite).
+    return detail::parse_decimal(s_.substr(start, pos_ - start), SourceLoc{file_, t.line, t.col}, {});
   }
 
   std::string string(const Token& t) {
@@ -239,14 +220,25 @@ class Parser {
  private:
   Lexer lex_;
   Token tok_;
+  int values_ = 0;  // statements and values read so far (kMaxValues)
+
+  // Counted before the statement or value is built: a huge flat file stops here, with little
+  // memory spent.
+  void count() {
+    if (++values_ > kMaxValues) {
+      lex_.fail(tok_, fmt::format("more than {} statements and values in the file (the limit: {} per node at the "
+                                  "{}-node limit)",
+                                  kMaxValues, kMaxValues / kMaxNodes, kMaxNodes));
+    }
+  }
 
   void next() { tok_ = lex_.next(); }
   bool is(std::string_view punct) const { return tok_.kind == Tok::Punct && tok_.text == punct; }
   std::string describe() const {
     switch (tok_.kind) {
       case Tok::End: return "end of file";
-      case Tok::Ident: return fmt::format("\"{}\"", tok_.text);
-      case Tok::Dollar: return fmt::format("\"${}\"", tok_.text);
+      case Tok::Ident: return detail::quote(tok_.text);
+      case Tok::Dollar: return detail::quote("$" + tok_.text);
       case Tok::Number: return "a number";
       case Tok::String: return "a string";
       case Tok::Punct: return fmt::format("'{}'", tok_.text);
@@ -259,6 +251,7 @@ class Parser {
   }
 
   CsgNode statement(int depth) {
+    count();
     bool disabled = false;
     while (is("%") || is("#") || is("!") || is("*")) {
       disabled = disabled || is("%") || is("*");
@@ -271,7 +264,7 @@ class Parser {
     node.col = tok_.col;
     node.disabled = disabled;
     next();
-    expect("(", fmt::format("after \"{}\"", node.name));
+    expect("(", fmt::format("after {}", detail::quote(node.name)));
     if (!is(")")) {
       for (;;) {
         node.args.push_back(arg());
@@ -282,19 +275,22 @@ class Parser {
         break;
       }
     }
-    expect(")", fmt::format("to close the arguments of \"{}\"", node.name));
+    expect(")", fmt::format("to close the arguments of {}", detail::quote(node.name)));
     if (is(";")) {
       next();
       return node;
     }
-    if (!is("{")) lex_.fail(tok_, fmt::format("expected ';' or '{{' after \"{}(...)\", found {}", node.name, describe()));
+    if (!is("{")) lex_.fail(tok_, fmt::format("expected ';' or '{{' after {}(...), found {}", detail::quote(node.name), describe()));
     // Checked before recursing: the stack never grows past kMaxDepth statement frames.
     if (depth >= kMaxDepth) {
       lex_.fail(tok_, fmt::format("nodes nested deeper than {} levels (the limit)", kMaxDepth));
     }
     next();
     while (!is("}")) {
-      if (tok_.kind == Tok::End) lex_.fail(tok_, fmt::format("unexpected end of file: \"{}\" at line {} is not closed by '}}'", node.name, node.line));
+      if (tok_.kind == Tok::End) {
+        lex_.fail(tok_, fmt::format("unexpected end of file: {} at line {} is not closed by '}}'", detail::quote(node.name),
+                                    node.line));
+      }
       node.children.push_back(statement(depth + 1));
     }
     next();
@@ -310,7 +306,7 @@ class Parser {
         return a;
       }
       next();
-      expect("=", fmt::format("after the argument name \"{}{}\"", name.kind == Tok::Dollar ? "$" : "", name.text));
+      expect("=", fmt::format("after the argument name {}", detail::quote((name.kind == Tok::Dollar ? "$" : "") + name.text)));
       a.name = (name.kind == Tok::Dollar ? "$" : "") + name.text;
     }
     a.value = value(0);
@@ -318,6 +314,7 @@ class Parser {
   }
 
   CsgValue value(int depth) {
+    count();
     CsgValue v;
     v.line = tok_.line;
     v.col = tok_.col;
@@ -342,6 +339,11 @@ class Parser {
       next();
       if (!is("]")) {
         for (;;) {
+          if (v.items.size() >= static_cast<std::size_t>(kMaxArrayElements)) {
+            lex_.fail(tok_, fmt::format("a vector of more than {} elements (the limit; qtrace's OpenSCAD nodes take at "
+                                        "most 4)",
+                                        kMaxArrayElements));
+          }
           v.items.push_back(value(depth + 1));
           if (is(",")) {
             next();
@@ -453,6 +455,16 @@ class Converter {
 
   void positive(const CsgNode& n, double x, std::string_view name, const std::string& where) const {
     if (!(x > 0.0)) fail(n, fmt::format("{}: \"{}\" must be > 0 (got {})", n.name, name, x), where);
+  }
+
+  // OpenSCAD ignores the children of a primitive with a warning; dropping them silently would
+  // hide a mistake in the file, so it is an error here, at the first child.
+  void no_children(const CsgNode& n, const std::string& where) const {
+    if (n.children.empty()) return;
+    const CsgNode& c = n.children.front();
+    fail(c, fmt::format("{} cannot have children: OpenSCAD ignores them (with a warning), so {} here would be dropped",
+                        n.name, detail::quote(c.name)),
+         where + "/" + c.name);
   }
 
   double sphere_radius(const CsgNode& n, const std::string& where) const {
@@ -593,6 +605,7 @@ class Converter {
     }
 
     if (name == "cube") {
+      no_children(n, where);
       glm::dvec3 size(1.0);
       if (const CsgValue* s = find(n, "size", 0)) {
         if (s->type == CsgValue::Type::Number) {
@@ -613,12 +626,14 @@ class Converter {
     }
 
     if (name == "sphere") {
+      no_children(n, where);
       DraftNode s = make(NodeKind::sphere, n, where);
       s.node.r = sphere_radius(n, where);
       return s;
     }
 
     if (name == "cylinder") {
+      no_children(n, where);
       const double h = number_or(n, "h", 1.0, where);
       double r = number_or(n, "r", std::nan(""), where);
       if (std::isnan(r)) r = 0.5 * number_or(n, "d", 2.0, where);
@@ -664,13 +679,16 @@ class Converter {
       return off;
     }
 
-    fail(n, fmt::format("unsupported OpenSCAD node \"{}\" (qtrace reads {})", name, kSupported), where);
+    fail(n, fmt::format("unsupported OpenSCAD node {} (qtrace reads {})", detail::quote(name), kSupported), where);
   }
 };
 
 }  // namespace
 
 Scene parse_csg_scene(std::string_view text, const std::string& file_name) {
+  if (text.size() > kMaxFileBytes) {
+    throw_input_error(SourceLoc{file_name, 0, 0}, fmt::format("the text is larger than {} MiB (the limit)", kMaxFileBytes >> 20));
+  }
   Parser parser(text, file_name);
   std::vector<CsgNode> top = parser.file();
   Converter converter(file_name);

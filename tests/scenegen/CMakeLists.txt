@@ -9,6 +9,7 @@ qtrace_add_test(scenegen_tests
   cpu_reference_test.cpp
   glsl_emitter_test.cpp
   glsl_compile_test.cpp
-  node_kinds_test.cpp)
+  node_kinds_test.cpp
+  hostile_input_test.cpp)
 target_link_libraries(scenegen_tests PRIVATE qtrace::scenegen)
 target_compile_definitions(scenegen_tests PRIVATE QTRACE_SCENEGEN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -103,7 +103,7 @@ TEST(scenegenCsg, Malformed) {
                        {"\"union\" at line 1 is not closed by '}'"}));
   EXPECT_TRUE(error_is(csg_error("cube(size = [1, 1, 1]) cube();"), "t.csg:1:24:", {"expected ';' or '{'"}));
   EXPECT_TRUE(error_is(csg_error("cube(size 1);"), "t.csg:1:11:", {"expected '='"}));
-  EXPECT_TRUE(error_is(csg_error("cube(size = @);"), "t.csg:1:13:", {"unexpected character '@'"}));
+  EXPECT_TRUE(error_is(csg_error("cube(size = @);"), "t.csg:1:13:", {"unexpected '@'"}));
   EXPECT_TRUE(error_is(csg_error("cube(size = \"x);"), "t.csg:1:13:", {"unterminated string"}));
   EXPECT_TRUE(error_is(csg_error("/* open"), "t.csg:1:1:", {"unterminated /* comment"}));
   EXPECT_TRUE(error_is(csg_error(""), "t.csg:1:1:", {"no geometry"}));

@@ -193,9 +193,11 @@ TEST(scenegenJson, NonFiniteNumbers) {
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": -12.5e400})")), "t.json:1:53:", {"too large"}));
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 1e10})")), "t.json:1:53:",
                        {"out of range", "1e+09"}));
-  // A tiny number underflows to 0, which is then a bad radius (not a crash, not a NaN).
+  // A tiny number is not silently read as 0 (or as a subnormal that lost its digits).
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 1e-999})")), "t.json:1:53:",
-                       {"\"r\" must be > 0 (got 0)"}));
+                       {"number \"1e-999\" is too small to represent", "(at /root/r)"}));
+  EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 4e-320})")), "t.json:1:53:", {"too small"}));
+  EXPECT_NO_THROW(parse_json_scene(scene_text(R"({"type": "sphere", "r": 1, "color": [0e-999, 0.0e5, 0]})"), "t.json"));
 }
 
 TEST(scenegenJson, NegativeOrZeroSizes) {
