@@ -69,17 +69,18 @@ void write_outputs(const RenderOptions& o, engine::Method m, bool several, const
   const auto& img = r.images;
   const int W = int(img.width), H = int(img.height);
   const std::size_t n = std::size_t(W) * H;
-  if (auto path = output_for(o.color, m, several); !path.empty()) io::write_png_rgba8(path, W, H, img.color);
+  io::StagedOutputs out;  // every file is written before any is renamed into place
+  if (auto path = output_for(o.color, m, several); !path.empty()) io::write_png_rgba8(out, path, W, H, img.color);
   if (auto path = output_for(o.depth, m, several); !path.empty()) {
     std::vector<float> z(n);
     for (std::size_t i = 0; i < n; ++i) z[i] = img.aov[i * 4];
-    io::write_exr(path, W, H, {"Z"}, z);
+    io::write_exr(out, path, W, H, {"Z"}, z);
   }
   if (auto path = output_for(o.normal, m, several); !path.empty()) {
     std::vector<float> xyz(n * 3);
     for (std::size_t i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) xyz[i * 3 + c] = img.normal[i * 4 + c];
-    io::write_exr(path, W, H, {"N.X", "N.Y", "N.Z"}, xyz);
+    io::write_exr(out, path, W, H, {"N.X", "N.Y", "N.Z"}, xyz);
   }
   if (auto path = output_for(o.aov, m, several); !path.empty()) {
     std::vector<float> data(n * 3);
@@ -88,15 +89,16 @@ void write_outputs(const RenderOptions& o, engine::Method m, bool several, const
       data[i * 3 + 1] = img.aov[i * 4 + 2];
       data[i * 3 + 2] = img.aov[i * 4 + 3];
     }
-    io::write_exr(path, W, H, {"iterations", "evaluations", "status"}, data);
+    io::write_exr(out, path, W, H, {"iterations", "evaluations", "status"}, data);
   }
   if (auto path = output_for(o.heatmap, m, several); !path.empty()) {
     std::vector<float> iterations(n);
     for (std::size_t i = 0; i < n; ++i) iterations[i] = img.aov[i * 4 + 1];
     auto h = io::make_heatmap(iterations, W, H);
-    io::write_png_rgba8(path, h.width, h.height, h.rgba);
+    io::write_png_rgba8(out, path, h.width, h.height, h.rgba);
   }
-  if (auto path = output_for(o.stats, m, several); !path.empty()) io::write_text_file(path, stats_text);
+  if (auto path = output_for(o.stats, m, several); !path.empty()) io::write_text_file(out, path, stats_text);
+  out.commit();
 }
 
 int run_render(const RenderOptions& o) {

@@ -6,8 +6,8 @@ namespace qtrace::io {
 namespace fs = std::filesystem;
 
 namespace {
-void write_image(const fs::path& path, const OIIO::ImageSpec& spec, const void* pixels) {
-  write_atomically(path, [&](const fs::path& temp) {
+void write_image(StagedOutputs& outputs, const fs::path& path, const OIIO::ImageSpec& spec, const void* pixels) {
+  outputs.stage(path, [&](const fs::path& temp) {
     auto out = OIIO::ImageOutput::create(temp.string());
     if (!out) throw OutputError(path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")");
     if (!out->open(temp.string(), spec)) throw OutputError(path.string() + ": " + out->geterror());
@@ -15,15 +15,8 @@ void write_image(const fs::path& path, const OIIO::ImageSpec& spec, const void* 
     if (!out->close()) throw OutputError(path.string() + ": " + out->geterror());
   });
 }
-}  // namespace
 
-void write_png_rgba8(const fs::path& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
-  OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-  write_image(path, spec, rgba.data());
-}
-
-void write_exr(const fs::path& path, int width, int height, const std::vector<std::string>& channels,
-               const std::vector<float>& data) {
+OIIO::ImageSpec exr_spec(int width, int height, const std::vector<std::string>& channels) {
   OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
   spec.channelnames = channels;
   spec.alpha_channel = -1;
@@ -33,7 +26,31 @@ void write_exr(const fs::path& path, int width, int height, const std::vector<st
     if (channels[i] == "Z") spec.z_channel = static_cast<int>(i);
   }
   spec.attribute("compression", "zip");
-  write_image(path, spec, data.data());
+  return spec;
+}
+}  // namespace
+
+void write_png_rgba8(StagedOutputs& outputs, const fs::path& path, int width, int height,
+                     const std::vector<std::uint8_t>& rgba) {
+  write_image(outputs, path, OIIO::ImageSpec(width, height, 4, OIIO::TypeDesc::UINT8), rgba.data());
+}
+
+void write_png_rgba8(const fs::path& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
+  StagedOutputs outputs;
+  write_png_rgba8(outputs, path, width, height, rgba);
+  outputs.commit();
+}
+
+void write_exr(StagedOutputs& outputs, const fs::path& path, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& data) {
+  write_image(outputs, path, exr_spec(width, height, channels), data.data());
+}
+
+void write_exr(const fs::path& path, int width, int height, const std::vector<std::string>& channels,
+               const std::vector<float>& data) {
+  StagedOutputs outputs;
+  write_exr(outputs, path, width, height, channels, data);
+  outputs.commit();
 }
 
 FloatImage read_float_image(const fs::path& path) {

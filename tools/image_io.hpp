@@ -10,12 +10,17 @@
 
 namespace qtrace::io {
 
-// Interleaved 8-bit RGBA, row 0 at the top.
+// Interleaved 8-bit RGBA, row 0 at the top. With `outputs`, the file is staged there and written
+// by its commit(); without, at once.
 void write_png_rgba8(const std::filesystem::path& path, int width, int height, const std::vector<std::uint8_t>& rgba);
+void write_png_rgba8(StagedOutputs& outputs, const std::filesystem::path& path, int width, int height,
+                     const std::vector<std::uint8_t>& rgba);
 
 // Interleaved float channels named `channels` (e.g. {"Z"} or {"R","G","B"}), row 0 at the top.
 void write_exr(const std::filesystem::path& path, int width, int height, const std::vector<std::string>& channels,
                const std::vector<float>& data);
+void write_exr(StagedOutputs& outputs, const std::filesystem::path& path, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& data);
 
 struct FloatImage {
   int width = 0, height = 0;

@@ -15,6 +15,10 @@ struct CliResult {
 CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
                      const std::vector<std::string>& prefix = {});
 
+// Starts qtrace without waiting for it (stdin, stdout and stderr on /dev/null), with `env` entries
+// added to this process's environment; returns its PID for kill() and waitpid().
+int spawn_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env = {});
+
 // A fresh empty folder under the system temp folder, for test outputs.
 std::string temp_dir(const std::string& tag);
 
