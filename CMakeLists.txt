@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(QTRACE_BUILD_TESTS "Build the qtrace test suite" ${PROJECT_IS_TOP_LEVEL})
+# A fuzzing build (tools/fuzz.sh): only the scene readers and the libFuzzer targets of tests/fuzz,
+# instrumented for coverage, ASan and UBSan. Needs clang (CXX=clang++) in a build folder of its own.
+option(QTRACE_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 # Debian 12 packages only (tools/install-deps.sh installs them).
 find_package(Threads REQUIRED)          # must precede glslang (KhronosGroup/glslang#3125)
@@ -26,6 +29,17 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # Warnings for our own targets only.
 add_library(qtrace_warnings INTERFACE)
 target_compile_options(qtrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+if(QTRACE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "QTRACE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (tools/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(scenegen)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(glsl)       # qtrace_shaders: the GLSL library, embedded into the binary
 add_subdirectory(scenegen)   # qtrace_scenegen: scene files -> scene tree -> GLSL + CPU reference

@@ -23,4 +23,5 @@ add_subdirectory(scenegen)   # scene files, generated GLSL (golden), CPU referen
 add_subdirectory(tracers)    # the closed-form intersector the render tests compare against
 add_subdirectory(quadric)    # quadric math (glsl/quadric/quadric.glsl) vs a double-precision oracle
 add_subdirectory(render)     # GPU: generated SDF vs CPU, tracers vs closed form and ground truth, `qtrace render`
-add_subdirectory(tools)      # the command line: help, smoke render, bad input
+add_subdirectory(tools)      # the command line: help, smoke render, bad input, outputs
+add_subdirectory(fuzz)       # the scene readers under seeded mutations (libFuzzer targets: QTRACE_FUZZ)

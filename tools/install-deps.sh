@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages qtrace needs. Idempotent: packages already present are skipped,
+# Installs the Debian 12 packages qtrace needs (with --fuzz, also clang for tools/fuzz.sh). Idempotent: packages already present are skipped,
 # and apt is not touched at all when everything is installed. Uses sudo when not root.
 set -euo pipefail
 
@@ -11,6 +11,11 @@ PKGS=(
   libgtest-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   xvfb xauth openscad
 )
+
+# tools/fuzz.sh only: clang and its runtime libraries (libFuzzer, the sanitizers).
+if [ "${1:-}" = "--fuzz" ]; then
+  PKGS+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PKGS[@]}"; do

@@ -1,4 +1,4 @@
-qtrace_add_test(test_cli cli_test.cpp view_test.cpp output_crash_test.cpp)
+qtrace_add_test(test_cli cli_test.cpp view_test.cpp output_crash_test.cpp hostile_scene_cli_test.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli qtrace)
 # tools/output_file (staged, exclusive, crash-safe outputs) at the library level. CPU only.
