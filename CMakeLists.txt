@@ -12,6 +12,14 @@ option(QTRACE_BUILD_TESTS "Build the qtrace test suite" ${PROJECT_IS_TOP_LEVEL})
 # A fuzzing build (tools/fuzz.sh): only the scene readers and the libFuzzer targets of tests/fuzz,
 # instrumented for coverage, ASan and UBSan. Needs clang (CXX=clang++) in a build folder of its own.
 option(QTRACE_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
+# The sanitizer build (tools/test.sh --sanitize, into build-asan/): everything with ASan and
+# UBSan. vptr is off because Debian's glslang is built without RTTI, which UBSan's vptr check needs.
+option(QTRACE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(QTRACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Debian 12 packages only (tools/install-deps.sh installs them).
 find_package(Threads REQUIRED)          # must precede glslang (KhronosGroup/glslang#3125)

@@ -25,3 +25,6 @@ add_subdirectory(quadric)    # quadric math (glsl/quadric/quadric.glsl) vs a dou
 add_subdirectory(render)     # GPU: generated SDF vs CPU, tracers vs closed form and ground truth, `qtrace render`
 add_subdirectory(tools)      # the command line: help, smoke render, bad input, outputs
 add_subdirectory(fuzz)       # the scene readers under seeded mutations (libFuzzer targets: QTRACE_FUZZ)
+if(QTRACE_SANITIZE)
+  add_subdirectory(sanitizer)  # keeps the Vulkan driver and layer mapped for LeakSanitizer
+endif()

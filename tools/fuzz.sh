@@ -22,7 +22,7 @@ status=0
 for target in json csg; do
   corpus="build-fuzz/corpus/$target"
   mkdir -p "$corpus"
-  find scenes -name "*.$target" -exec cp {} "$corpus/" \;
+  for f in $(find scenes -name "*.$target"); do cp "$f" "$corpus/seed-${f//\//_}"; done  # unique names
   echo "qtrace: fuzzing the $target reader for $seconds s (corpus $corpus)"
   (cd build-fuzz && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "tests/fuzz/fuzz_${target}_scene" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \

@@ -3,7 +3,8 @@
 // seed (byte flips, interesting bytes, insertions of tokens, deletions, splices between files,
 // number edits, duplicated ranges, deep nesting, truncation). Every input must keep the property
 // of scene_fuzz.hpp. QTRACE_MUTATIONS=N (default 8000) and QTRACE_MUTATION_SEED=S change the run;
-// a failing input is saved under the system temp folder for replay.
+// a failing input is saved under the system temp folder for replay. QTRACE_MUTATION_SAMPLE=DIR
+// also writes every 100th input to DIR, to run the qtrace command on (docs/reliability.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -221,9 +222,15 @@ TEST(FuzzReplay, SeededMutationsKeepTheProperty) {
   std::uint64_t accepted = 0, failures = 0;
   double slowest_ms = 0.0;
   std::size_t slowest_index = 0;
+  const char* sample = std::getenv("QTRACE_MUTATION_SAMPLE");
   const auto start = std::chrono::steady_clock::now();
   for (std::uint64_t i = 0; i < count && failures < 10; ++i) {
     const Input in = mutator.mutate(pool[choose() % pool.size()]);
+    if (sample && *sample && i % 100 == 0) {
+      std::ofstream(fs::path(sample) / ("m" + std::to_string(i) + (in.format == Format::Json ? ".json" : ".csg")),
+                    std::ios::binary)
+          << in.text;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const Outcome out = check_scene_text(in.format, in.text);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
