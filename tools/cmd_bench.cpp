@@ -118,8 +118,8 @@ int run_bench(const BenchOptions& o) {
                                "(>= 1000 iterations{})\n\n",
                                info.name, info.driver, info.api_version, size.width, size.height, o.repeat,
                                info.float64 ? ", float64" : "");
-  md += "| scene | prims | prune | iterations | method | GPU ms | vs sphere | SDF evals/ray | prims/eval | iterations/ray | "
-        "unconverged | status != ref | mean depth err / size | depth err sum vs sphere | field build ms |\n";
+  md += "| scene | prims | iterations | method | GPU ms | vs sphere | SDF evals/ray | iterations/ray | unconverged | "
+        "status != ref | mean depth err / size | depth err sum vs sphere | field build ms | prune | prims/eval |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string csv = "scene,primitives,iterations,method,width,height,gpu_ms_median,gpu_ms_min,gpu_ms_max,repeat,"
                     "mean_sdf_evaluations,mean_sdf_evaluations_in_bounds,mean_iterations,mean_iterations_in_bounds,hits,"
@@ -140,14 +140,13 @@ int run_bench(const BenchOptions& o) {
     const char* prune_name = r.prune ? "on" : "off";
     const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
     const std::string name(render::method_name(r.method));
-    md += fmt::format("| {} | {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.2f} | {:.3f} | {} | {} | {:.3g} | {} | {} |\n",
-                      r.scene, r.primitives, prune_name, r.iterations, name, r.result.timing.median_ms,
+    md += fmt::format("| {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.3g} | {} | {} | {} | {:.2f} |\n",
+                      r.scene, r.primitives, r.iterations, name, r.result.timing.median_ms,
                       sphere_ms > 0 ? fmt::format("{:.2f}x", r.result.timing.median_ms / sphere_ms) : "-",
-                      r.counts.mean_evaluations_in_bounds, r.counts.mean_active_primitives,
-                      r.counts.mean_iterations_in_bounds, r.counts.unconverged,
+                      r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations_in_bounds, r.counts.unconverged,
                       r.accuracy.status_differs, r.accuracy.mean_depth_error / diag,
                       r.rel_error_vs_sphere >= 0 ? fmt::format("{:.4f}", r.rel_error_vs_sphere) : "-",
-                      r.result.timing.field ? fmt::format("{:.0f}", field_ms) : "-");
+                      r.result.timing.field ? fmt::format("{:.0f}", field_ms) : "-", prune_name, r.counts.mean_active_primitives);
     csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},\"{}\",\"{}\",{},{},{:.6f},{:.3f}\n",
                        r.scene, r.primitives, r.iterations, name, size.width, size.height, r.result.timing.median_ms,
                        r.result.timing.min_ms, r.result.timing.max_ms, o.repeat, r.counts.mean_evaluations,

@@ -12,6 +12,7 @@
 
 #include "render/camera.hpp"
 #include "render/method.hpp"
+#include "scenegen/scene.hpp"
 #include "render_util.hpp"
 #include "run_cli.hpp"
 #include "tools/image_io.hpp"
@@ -222,7 +223,7 @@ TEST(RenderCli, BadSceneFilesAreExit2WithFileLineAndNoOutput) {
   for (int i = 0; i < 100000; ++i) deep += "]}";
   deep += "}";
   std::string many = head + " \"root\": {\"type\": \"union\", \"children\": [\n";
-  for (int i = 0; i < 5000; ++i) many += std::string(i ? "," : "") + "{\"type\": \"sphere\", \"r\": 1}\n";
+  for (int i = 0; i <= scene::kMaxPrimitives; ++i) many += std::string(i ? "," : "") + "{\"type\": \"sphere\", \"r\": 1}\n";
   many += "]}}\n";
   const std::vector<Bad> cases = {
       {"malformed.json", head + " \"root\": {\"type\": \"sphere\", \"r\": 1,}\n}\n", "malformed.json:3:"},

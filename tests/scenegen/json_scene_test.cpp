@@ -193,9 +193,11 @@ TEST(scenegenJson, NonFiniteNumbers) {
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": -12.5e400})")), "t.json:1:53:", {"too large"}));
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 1e10})")), "t.json:1:53:",
                        {"out of range", "1e+09"}));
-  // A tiny number underflows to 0, which is then a bad radius (not a crash, not a NaN).
+  // A tiny number is not silently read as 0 (or as a subnormal that lost its digits).
   EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 1e-999})")), "t.json:1:53:",
-                       {"\"r\" must be > 0 (got 0)"}));
+                       {"number \"1e-999\" is too small to represent", "(at /root/r)"}));
+  EXPECT_TRUE(error_is(json_error(scene_text(R"({"type": "sphere", "r": 4e-320})")), "t.json:1:53:", {"too small"}));
+  EXPECT_NO_THROW(parse_json_scene(scene_text(R"({"type": "sphere", "r": 1, "color": [0e-999, 0.0e5, 0]})"), "t.json"));
 }
 
 TEST(scenegenJson, NegativeOrZeroSizes) {
@@ -305,18 +307,23 @@ TEST(scenegenJson, PrimitiveLimit) {
 }
 
 TEST(scenegenJson, NodeLimit) {
-  // 4000 spheres (under the primitive limit), each under 16 offsets: 68 001 nodes. Node 65 537 is
-  // the first offset of group 3856, on line 3857.
+  // Spheres under the primitive limit, each under 15 offsets: groups of 16 nodes, one per line after
+  // the first. Node kMaxNodes + 1 lies in group (kMaxNodes - 1) / 16 (0-based; node 1 is the root).
+  const int groups = scene::kMaxNodes / 16 + 2;
+  ASSERT_LT(groups, scene::kMaxPrimitives);
   std::string text = "{\"qtrace_scene\": 1, \"root\": {\"type\": \"union\", \"children\": [\n";
-  for (int i = 0; i < 4000; ++i) {
+  for (int i = 0; i < groups; ++i) {
     text += i ? "," : "";
-    for (int k = 0; k < 16; ++k) text += "{\"type\": \"offset\", \"r\": 0, \"children\": [";
+    for (int k = 0; k < 15; ++k) text += "{\"type\": \"offset\", \"r\": 0, \"children\": [";
     text += "{\"type\": \"sphere\", \"r\": 1}";
-    for (int k = 0; k < 16; ++k) text += "]}";
+    for (int k = 0; k < 15; ++k) text += "]}";
     text += "\n";
   }
   text += "]}}";
-  EXPECT_TRUE(error_is(json_error(text), "t.json:3857:2:", {"more than 65536 nodes (the limit)", "(at /root/children/3855)"}));
+  const int group = (scene::kMaxNodes - 1) / 16;  // node 1 is the root
+  EXPECT_TRUE(error_is(json_error(text), "t.json:" + std::to_string(group + 2) + ":",
+                       {"more than " + std::to_string(scene::kMaxNodes) + " nodes (the limit)",
+                        "(at /root/children/" + std::to_string(group) + "/"}));
 }
 
 TEST(scenegenJson, MessagesNeverSpanLines) {
