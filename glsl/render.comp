@@ -126,10 +126,12 @@ void main() {
     // The marched segment: the ray inside the scene's box, from the eye on, up to the far limit.
     TraceResult result = qt_result(QT_INF, 0u, 0u, QT_STATUS_MISS);
     float t_enter, t_exit;
-    if (clip_to_box(ray.o, ray.d, params.bounds_lo.xyz, params.bounds_hi.xyz, t_enter, t_exit)) {
+    bool in_box = clip_to_box(ray.o, ray.d, params.bounds_lo.xyz, params.bounds_hi.xyz, t_enter, t_exit);
+    bool from_eye = params.control.z == QT_START_CAMERA;
+    if (in_box || from_eye) {
         TraceParams tp;
-        tp.t_min = max(t_enter, 0.0);
-        tp.t_max = min(t_exit, params.bounds_hi.w);
+        tp.t_min = from_eye ? 0.0 : max(t_enter, 0.0);
+        tp.t_max = in_box ? min(t_exit, params.bounds_hi.w) : params.bounds_hi.w;
         tp.pixel_radius = pixel_radius;
         tp.max_iterations = params.control.x;
         tp.scene_size = scene_size;

@@ -39,9 +39,15 @@ struct RenderParams {
     vec4 bounds_lo;  // xyz: scene AABB minimum (already padded); w: scene size (AABB diagonal)
     vec4 bounds_hi;  // xyz: scene AABB maximum (already padded); w: far limit t_max along any ray
     uvec4 image;   // x: width, y: height, z: tile origin x, w: tile origin y
-    uvec4 control; // x: max iterations; y: flags (QT_FLAG_*); z, w: unused
+    uvec4 control; // x: max iterations; y: flags (QT_FLAG_*); z: where rays start (QT_START_*); w: unused
     // (8 x 16 bytes = 128, the guaranteed minimum of maxPushConstantsSize)
 };
+
+// control.z: where the marching starts. BOX: at the ray's entry into the scene's padded box (rays
+// that miss the box miss without an evaluation). CAMERA: at the eye, as in the quadric tracing
+// paper, for every ray, up to the box exit (or the far limit for rays that miss the box).
+#define QT_START_BOX 0u
+#define QT_START_CAMERA 1u
 
 // control.y flags
 #define QT_FLAG_SHADE 1u      // write the shaded colour image (implies normals)

@@ -15,7 +15,7 @@ add_library(qtrace_render STATIC
   stats.cpp stats.hpp
   smoke.cpp smoke.hpp)
 target_link_libraries(qtrace_render
-  PUBLIC qtrace::engine qtrace::scenegen glm::glm
-  PRIVATE nlohmann_json::nlohmann_json qtrace_warnings)
+  PUBLIC qtrace::engine qtrace::scenegen glm::glm nlohmann_json::nlohmann_json
+  PRIVATE qtrace_warnings)
 target_precompile_headers(qtrace_render PRIVATE <vulkan/vulkan_raii.hpp>)
 add_library(qtrace::render ALIAS qtrace_render)

@@ -78,7 +78,9 @@ struct Renderer::Impl {
     }
 
     CompileStats stats;
-    auto spirv = compile_compute(render_pass_source(scene, settings.method, float64, field != nullptr, eval), &stats);
+    CompileRequest request = render_pass_source(scene, settings.method, float64, field != nullptr, eval);
+    request.defines.insert(request.defines.end(), settings.test_defines.begin(), settings.test_defines.end());
+    auto spirv = compile_compute(request, &stats);
     timing.glslang_ms = stats.milliseconds;
     timing.glslang_cached = stats.cache_hit;
     timing.spirv_words = stats.spirv_words;
@@ -144,7 +146,8 @@ struct Renderer::Impl {
     p.bounds_lo = v4(box.lo - glm::dvec3(pad), diag);
     p.bounds_hi = v4(box.hi + glm::dvec3(pad), far + 2 * diag + 2 * pad);
     p.image = {settings.width, settings.height, 0, 0};
-    p.control = {settings.max_iterations, QT_FLAG_NORMALS | (settings.shade ? QT_FLAG_SHADE : 0u), 0, 0};
+    p.control = {settings.max_iterations, QT_FLAG_NORMALS | (settings.shade ? QT_FLAG_SHADE : 0u),
+                 settings.from_camera ? QT_START_CAMERA : QT_START_BOX, 0};
     return p;
   }
 

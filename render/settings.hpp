@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/method.hpp"
 #include "render/scene_shader.hpp"
@@ -43,9 +45,13 @@ struct RenderSettings {
   float relax_omega = 1.6f;           // relaxed sphere tracing (Keinert et al. 2014)
   float enhanced_omega = 0.95f;       // enhanced sphere tracing (Balint & Valasek 2018)
   bool allow_float64 = true;          // the ground truth runs in float64 when the device has shaderFloat64
+  bool from_camera = false;           // --start: march from the eye (camera) instead of the box entry (box)
   bool prune = true;                  // --prune: evaluate each cell's pruned scene (not the ground truth)
   PruneMode prune_mode = PruneMode::tape;  // --prune-mode: how (docs/pruning.md)
   FieldSettings field;                // the quadric methods' field
+  // Extra #defines for the render pass, for tests and experiments only (e.g. QT_TEST_TOLERANCE_SCALE,
+  // glsl/tracers/common.glsl). Empty for every front end.
+  std::vector<std::pair<std::string, std::string>> test_defines;
 };
 
 // Throw SettingsError for a value outside its documented range.

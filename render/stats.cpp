@@ -41,41 +41,146 @@ RayCounts count_rays(const RenderImages& images, int primitives) {
   return c;
 }
 
+namespace {
+
+double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(q * double(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+  return v[k];
+}
+
+// The checks against the surface along one pixel's ray.
+class RayChecks {
+ public:
+  RayChecks(const TruthGeometry& g, const RenderImages& img)
+      : g_(g), basis_(camera_basis(g.camera)), pixel_radius_(basis_.tan_half_fov / img.height),
+        floor_(1e-6 * g.scene.bounds.diagonal()), width_(int(img.width)), height_(int(img.height)) {
+    // A few float32 ulps of the coordinates: the GPU traced the ray in float32.
+    const double m = std::max({glm::length(g.scene.bounds.lo), glm::length(g.scene.bounds.hi), glm::length(basis_.eye)});
+    slack_ = 4 * 1.2e-7 * (m + g.scene.bounds.diagonal());
+  }
+
+  double eps(double t) const { return std::max(t * pixel_radius_, floor_); }
+  double footprint(double t) const { return 2.0 * t * pixel_radius_; }
+
+  void start(std::size_t pixel) {
+    dir_ = pixel_ray(basis_, int(pixel % std::size_t(width_)), int(pixel / std::size_t(width_)), width_, height_);
+  }
+  double sdf_at(double t) const {
+    const glm::dvec3 p = basis_.eye + t * dir_;
+    return g_.fast ? g_.fast->sdf(p) : scene::sdf(g_.scene, p);
+  }
+  bool within_band(double t) const { return std::abs(sdf_at(t)) <= 1.001 * eps(t) + slack_; }
+
+  // The truth's ray grazes the surface at t: it goes no deeper than eps into the solid over the 64
+  // tolerances after t.
+  bool grazes(double t) const {
+    for (int k = 1; k <= 64; ++k) {
+      const double u = t + k * eps(t);
+      if (sdf_at(u) < -(1.001 * eps(u) + slack_)) return false;
+    }
+    return true;
+  }
+
+  // Between the two stopping points the ray stays within eps of the surface (at most 256 samples;
+  // a longer stretch counts as another surface).
+  bool same_surface(double a, double b) const {
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    const double step = 0.5 * eps(lo);
+    const double n = std::ceil((hi - lo) / step);
+    if (n > 256) return false;
+    for (int k = 0; k <= int(n); ++k) {
+      const double u = std::min(lo + k * step, hi);
+      if (sdf_at(u) > 1.001 * eps(u) + slack_) return false;
+    }
+    return true;
+  }
+
+ private:
+  const TruthGeometry& g_;
+  CameraBasis basis_;
+  double pixel_radius_, floor_, slack_ = 0;
+  int width_, height_;
+  glm::dvec3 dir_{0.0};
+};
+
+}  // namespace
+
 Accuracy compare_to_truth(const RenderImages& img, const RenderImages& truth, const TruthGeometry* geometry) {
   Accuracy a;
   const std::size_t n = img.pixels();
-  std::optional<CameraBasis> basis;
-  if (geometry) basis = camera_basis(geometry->camera);
-  const double pixel_radius = basis ? basis->tan_half_fov / img.height : 0;
+  std::optional<RayChecks> checks;
+  if (geometry) checks.emplace(*geometry, img);
+  std::vector<double> surface;
+  double shortfall = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const AovPixel px = img.aov_at(i), tx = truth.aov_at(i);
+    const double t = px.depth, t_ref = tx.depth;
+    if (checks) checks->start(i);
     a.status_differs += px.status != tx.status;
     if (px.status != kStatusMiss && tx.status == kStatusHit) {
-      const double e = std::abs(double(px.depth) - double(tx.depth));
+      const double e = std::abs(t - t_ref);
       a.depth_compared++;
       a.sum_depth_error += e;
       a.max_depth_error = std::max(a.max_depth_error, e);
     }
     if (px.status == kStatusHit && tx.status == kStatusMiss) {
       a.false_hits++;
-      if (basis) {
-        const int x = int(i % img.width), y = int(i / img.width);
-        const glm::dvec3 p = basis->eye + double(px.depth) * pixel_ray(*basis, x, y, int(img.width), int(img.height));
-        // 0.1 % for the float32 ray the GPU traced.
-        a.false_hits_in_band += std::abs(scene::sdf(geometry->scene, p)) <= 1.001 * px.depth * pixel_radius;
-      }
+      if (checks) a.false_hits_in_band += checks->within_band(t);
     }
-    a.false_misses += px.status == kStatusMiss && tx.status == kStatusHit;
+    if (px.status == kStatusMiss && tx.status == kStatusHit) {
+      a.false_misses++;
+      if (checks) a.false_misses_in_band += checks->grazes(t_ref);
+    }
     if (px.status == kStatusHit && tx.status == kStatusHit) {
-      const double e = std::abs(double(px.depth) - double(tx.depth));
+      const double e = std::abs(t - t_ref);
       a.both_hit++;
       a.mean_hit_depth_error += e;
       a.max_hit_depth_error = std::max(a.max_hit_depth_error, e);
+      if (checks && checks->same_surface(t, t_ref)) surface.push_back(e / checks->footprint(t_ref));
+    }
+    if (px.status == kStatusUnconverged) {
+      a.unconverged++;
+      if (tx.status == kStatusHit) {
+        a.unconverged_truth_hits++;
+        shortfall += t_ref - t;
+        a.max_shortfall = std::max(a.max_shortfall, t_ref - t);
+      }
     }
   }
-  a.mean_depth_error = a.depth_compared ? a.sum_depth_error / a.depth_compared : 0;
+  a.mean_depth_error = a.depth_compared ? a.sum_depth_error / double(a.depth_compared) : 0;
   if (a.both_hit) a.mean_hit_depth_error /= double(a.both_hit);
+  if (a.unconverged_truth_hits) a.mean_shortfall = shortfall / double(a.unconverged_truth_hits);
+  a.same_surface = surface.size();
+  if (!surface.empty()) {
+    a.surface_error_max = *std::max_element(surface.begin(), surface.end());
+    a.surface_error_p99 = quantile(surface, 0.99);
+    a.surface_error_median = quantile(surface, 0.5);
+  }
   return a;
+}
+
+nlohmann::json accuracy_json(const Accuracy& a, double size) {
+  return {{"status_differs", a.status_differs},
+          {"depth_compared", a.depth_compared},
+          {"sum_depth_error", a.sum_depth_error},
+          {"mean_depth_error", a.mean_depth_error},
+          {"max_depth_error", a.max_depth_error},
+          {"mean_depth_error_rel_size", a.mean_depth_error / size},
+          {"max_depth_error_rel_size", a.max_depth_error / size},
+          {"false_hits", a.false_hits},
+          {"false_hits_in_band", a.false_hits_in_band},
+          {"false_hits_beyond", a.false_hits - a.false_hits_in_band},
+          {"false_misses", a.false_misses},
+          {"false_misses_in_band", a.false_misses_in_band},
+          {"false_misses_beyond", a.false_misses - a.false_misses_in_band},
+          {"surface_error_px",
+           {{"median", a.surface_error_median}, {"p99", a.surface_error_p99}, {"max", a.surface_error_max},
+            {"pixels", a.same_surface}}},
+          {"unconverged", a.unconverged},
+          {"unconverged_truth_hits", a.unconverged_truth_hits},
+          {"unconverged_shortfall_rel_size", {{"mean", a.mean_shortfall / size}, {"max", a.max_shortfall / size}}}};
 }
 
 std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const RenderResult& r,
@@ -90,6 +195,7 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
       {"image", {{"width", s.width}, {"height", s.height}, {"tile", s.tile}}},
       {"camera", {{"eye", xyz(cam.eye)}, {"target", xyz(cam.target)}, {"up", xyz(cam.up)}, {"fov_y", cam.fov_y_deg}}},
       {"iteration_limit", s.max_iterations},
+      {"start", s.from_camera ? "camera" : "box"},
       {"precision", r.float64 ? "float64" : "float32"},
       {"pixel_radius", r.pixel_radius},
       {"parameters", {{"relax_omega", s.relax_omega}, {"enhanced_omega", s.enhanced_omega}}},
@@ -139,13 +245,7 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
   }
   j["prune"] = prune;
   if (acc) {
-    j["vs_reference"] = {{"status_differs", acc->status_differs},
-                         {"depth_compared", acc->depth_compared},
-                         {"sum_depth_error", acc->sum_depth_error},
-                         {"mean_depth_error", acc->mean_depth_error},
-                         {"max_depth_error", acc->max_depth_error},
-                         {"mean_depth_error_rel_size", acc->mean_depth_error / size},
-                         {"max_depth_error_rel_size", acc->max_depth_error / size}};
+    j["vs_reference"] = accuracy_json(*acc, size);
   }
   if (r.field) {
     const auto& f = *r.field;

@@ -5,7 +5,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "render/images.hpp"
+#include "scenegen/prune.hpp"
 #include "scenegen/scene.hpp"
 #include "render/renderer.hpp"
 #include "render/scene_shader.hpp"
@@ -30,32 +33,50 @@ struct RayCounts {
 // `primitives`: the scene's, for renders without a per-pixel leaf count.
 RayCounts count_rays(const RenderImages& images, int primitives = 0);
 
-// A render against the ground truth (the reference method's render of the same view).
+// A render against the ground truth (the reference method's render of the same view), measured
+// so that its causes separate (docs/tracers.md, "Accuracy"). eps(t) is the tracers' cone tolerance,
+// max(t * pixel_radius, 1e-6 * scene size); the checks against the surface use the scene's CPU SDF
+// in double precision and need TruthGeometry (without it only the counts are filled in).
 struct Accuracy {
   std::uint64_t status_differs = 0;  // pixels whose status (miss / hit / unconverged) differs from the truth's
-  // Depth error: over the pixels the truth hits and the method stopped on (hit, or ran out of
-  // iterations there: an unconverged ray's error is how far short it stopped, the error the paper's
-  // Table 1 measures), |t - t_truth|.
+  // The paper's Table 1: over the pixels the truth hits and the method stopped on (hit, or ran out of
+  // iterations there: an unconverged ray's error is how far short it stopped), |t - t_truth|.
   std::uint64_t depth_compared = 0;
   double sum_depth_error = 0;
   double mean_depth_error = 0, max_depth_error = 0;
-  // Classification: the method hits where the truth misses (false hits) and the reverse (false
-  // misses). With the scene's geometry given, a false hit whose stopping point lies within the
-  // cone tolerance eps(t) = t * pixel_radius of the surface (CPU SDF, double precision) is counted as
-  // in the band: the termination rule accepts it by design; the others are errors.
-  std::uint64_t false_hits = 0, false_hits_in_band = 0, false_misses = 0;
-  // Over the pixels both hit: |t - t_truth|.
+  // 1. Classification. False hits: the method hits where the truth misses; in the band when the
+  // stopping point lies within eps(t) of the surface, which the termination rule accepts by design
+  // (a ray passing a silhouette within a pixel's cone). False misses: the method misses where the
+  // truth hits; in the band when the truth's ray only grazes the surface (it does not go deeper than
+  // eps into the solid over the 64 tolerances after the truth's hit). The others are errors.
+  std::uint64_t false_hits = 0, false_hits_in_band = 0, false_misses = 0, false_misses_in_band = 0;
+  // 2. Surface error: over the pixels where both hit the same surface (the ray stays within eps of
+  // the surface between the two stopping points), |t - t_truth| in pixel footprints at that depth
+  // (the width of a pixel at t_truth, 2 t_truth pixel_radius).
+  std::uint64_t same_surface = 0;
+  double surface_error_median = 0, surface_error_p99 = 0, surface_error_max = 0;
+  // Over every pixel both hit: |t - t_truth| (world units).
   std::uint64_t both_hit = 0;
   double mean_hit_depth_error = 0, max_hit_depth_error = 0;
+  // 3. Convergence: rays that ran out of iterations; where the truth hits, how far short they stopped
+  // (t_truth - t, world units).
+  std::uint64_t unconverged = 0, unconverged_truth_hits = 0;
+  double mean_shortfall = 0, max_shortfall = 0;
 };
 
-// What a false hit is checked against: the scene and the view of both renders.
+// What the surface checks use: the scene (a pruned CPU evaluator of it, when given, for speed; it
+// has the same values) and the view of both renders.
 struct TruthGeometry {
   const scene::Scene& scene;
   scene::Camera camera;
+  const scene::PrunedScene* fast = nullptr;
 };
 
 Accuracy compare_to_truth(const RenderImages& images, const RenderImages& truth, const TruthGeometry* geometry = nullptr);
+
+// The "vs_reference" object of --stats and of the bench rows; depth errors absolute and relative
+// to `scene_size`.
+nlohmann::json accuracy_json(const Accuracy& accuracy, double scene_size);
 
 struct StatsContext {
   std::string scene_file, scene_name, device, driver, api_version;

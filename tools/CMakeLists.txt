@@ -12,4 +12,9 @@ add_executable(qtrace
 target_include_directories(qtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(qtrace PRIVATE qtrace::render qtrace::io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt qtrace_warnings)
 target_precompile_headers(qtrace PRIVATE <vulkan/vulkan_raii.hpp>)
+# bench --report runs tools/plot-report.py: from the source tree of this build, else the installed copy.
+include(GNUInstallDirs)
+target_compile_definitions(qtrace PRIVATE QTRACE_SOURCE_TOOLS="${CMAKE_CURRENT_SOURCE_DIR}"
+                                          QTRACE_INSTALL_SHARE="${CMAKE_INSTALL_FULL_DATADIR}/qtrace")
 install(TARGETS qtrace RUNTIME DESTINATION bin)
+install(PROGRAMS plot-report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/qtrace)

@@ -89,19 +89,42 @@ render::PruneMode parse_prune_mode(const PruneCli& prune) {
   throw UsageError("--prune-mode: 'tape' or 'guards', got '" + prune.mode + "'");
 }
 
-std::vector<bool> parse_prune_modes(const std::string& text, bool list) {
+namespace {
+
+// A choice between two words (`no`, `yes`), or with `list` a comma-separated list of them; each mode
+// once, in the order given.
+std::vector<bool> parse_two_way(const std::string& text, const std::string& option, const char* no, const char* yes,
+                                bool list) {
+  const std::string expected = "'" + std::string(no) + "' or '" + yes + "'" + (list ? " or a list of them" : "");
   std::vector<bool> modes;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    if (item != "on" && item != "off")
-      throw UsageError("--prune: 'on' or 'off'" + std::string(list ? " or a list of them" : "") + ", got '" + text + "'");
-    const bool on = item == "on";
+    if (item != no && item != yes) throw UsageError(option + ": " + expected + ", got '" + text + "'");
+    const bool on = item == yes;
     if (std::find(modes.begin(), modes.end(), on) == modes.end()) modes.push_back(on);
   }
   if (modes.empty() || (!list && text.find(',') != std::string::npos))
-    throw UsageError("--prune: 'on' or 'off'" + std::string(list ? " or a list of them" : "") + ", got '" + text + "'");
+    throw UsageError(option + ": " + expected + ", got '" + text + "'");
   return modes;
+}
+
+}  // namespace
+
+std::vector<bool> parse_prune_modes(const std::string& text, bool list) {
+  return parse_two_way(text, "--prune", "off", "on", list);
+}
+
+std::vector<bool> parse_start_modes(const std::string& text, bool list) {
+  return parse_two_way(text, "--start", "box", "camera", list);
+}
+
+void add_start_option(CLI::App& cmd, std::string& start, bool list) {
+  cmd.add_option("--start", start,
+                 std::string("where rays start marching: 'box' (their entry into the scene's bounding box) or 'camera' "
+                             "(the eye, as in the quadric tracing paper)") +
+                     (list ? "; 'box,camera' measures both" : ""))
+      ->capture_default_str();
 }
 
 render::PruneOptions prune_options(const PruneCli& prune, bool build) {

@@ -50,6 +50,11 @@ struct PruneCli {
 void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list = false);
 // The modes asked for (true = on), each once; throws UsageError for anything else.
 std::vector<bool> parse_prune_modes(const std::string& text, bool list = false);
+
+// --start box|camera (render, view; bench takes a list, e.g. box,camera): where rays start marching.
+// Returns the modes asked for (true = camera), each once.
+std::vector<bool> parse_start_modes(const std::string& text, bool list = false);
+void add_start_option(CLI::App& cmd, std::string& start, bool list = false);
 // --prune-mode tape|guards.
 render::PruneMode parse_prune_mode(const PruneCli& prune);
 // What scene_shader builds for them; throws UsageError for values outside their ranges.

@@ -15,6 +15,7 @@
 #include "render/renderer.hpp"
 #include "render/scene_shader.hpp"
 #include "render/stats.hpp"
+#include "scenegen/prune.hpp"
 #include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
@@ -30,6 +31,7 @@ struct RenderOptions {
   render::FieldSettings field;
   std::string field_unit = "world";
   PruneCli prune;
+  std::string start = "box";
   EngineOptions engine;
 };
 
@@ -114,6 +116,7 @@ int run_render(const RenderOptions& o) {
   settings.shade = !o.color.empty();
   settings.prune = prune;
   settings.prune_mode = parse_prune_mode(o.prune);
+  settings.from_camera = parse_start_modes(o.start).front();
   settings.field = o.field;
   settings.field.distance_unit = render::parse_field_unit(o.field_unit);
   render::validate(settings.field);
@@ -137,6 +140,11 @@ int run_render(const RenderOptions& o) {
   const bool with_truth = render::is_ground_truth(order.front()) && several;
   const double scene_size = sc.bounds.diagonal();
 
+  // The accuracy measures check surfaces on the CPU (pruned, for speed on big scenes).
+  std::optional<scene::PrunedScene> cpu;
+  if (with_truth) cpu.emplace(sc, scene::PruneSettings{32, 0.125});
+  const render::TruthGeometry geometry{sc, settings.camera, cpu ? &*cpu : nullptr};
+
   std::vector<Row> rows;
   std::shared_ptr<const render::QuadricField> field;  // built once, shared by the quadric methods
   for (auto m : order) {
@@ -147,7 +155,9 @@ int run_render(const RenderOptions& o) {
     row.counts = render::count_rays(row.result.images, sc.primitive_count);
     const auto& result = row.result;
     const auto& counts = row.counts;
-    if (with_truth) row.accuracy = render::compare_to_truth(result.images, rows.empty() ? result.images : rows.front().result.images);
+    if (with_truth)
+      row.accuracy =
+          render::compare_to_truth(result.images, rows.empty() ? result.images : rows.front().result.images, &geometry);
     write_outputs(o, m, several, result,
                   render::stats_json(sctx, settings, result, counts, with_truth ? &*row.accuracy : nullptr, scene_size));
     std::printf("%s: %.3f ms GPU (median of %d; min %.3f, max %.3f), %dx%d, %u iterations max: %llu hits, %llu misses, "
@@ -179,9 +189,13 @@ int run_render(const RenderOptions& o) {
     std::printf("\n%s (%d primitives), %dx%d, %d iterations, on %s\n", o.scene.c_str(), sc.primitive_count, size.width,
                 size.height, o.iterations, device_line(*ctx).c_str());
     std::printf("| method        | GPU ms (median) | vs sphere | mean SDF evals/ray | mean iterations | hits   | unconverged |%s\n",
-                with_truth ? " status != ref | mean depth err / size | depth err sum vs sphere |" : "");
+                with_truth ? " status != ref | mean depth err / size | depth err sum vs sphere | false hits beyond band | "
+                             "false misses beyond band | surface err px (median / p99) |"
+                           : "");
     std::printf("|---------------|-----------------|-----------|--------------------|-----------------|--------|-------------|%s\n",
-                with_truth ? "---------------|-----------------------|-------------------------|" : "");
+                with_truth ? "---------------|-----------------------|-------------------------|------------------------|"
+                             "--------------------------|-------------------------------|"
+                           : "");
     auto find = [&](render::Method m) -> const Row* {
       for (const auto& r : rows)
         if (r.method == m) return &r;
@@ -200,15 +214,19 @@ int run_render(const RenderOptions& o) {
         const auto& a = *row.accuracy;
         const double sphere_sum = sphere ? sphere->accuracy->sum_depth_error : 0;
         std::string rel = sphere_sum > 0 ? fmt::format("{:.4f}", a.sum_depth_error / sphere_sum) : "-";
-        std::printf(" %13llu | %21.3g | %23s |", (unsigned long long)a.status_differs, a.mean_depth_error / scene_size,
-                    rel.c_str());
+        const std::string surface = fmt::format("{:.3g} / {:.3g}", a.surface_error_median, a.surface_error_p99);
+        std::printf(" %13llu | %21.3g | %23s | %22llu | %24llu | %29s |", (unsigned long long)a.status_differs,
+                    a.mean_depth_error / scene_size, rel.c_str(), (unsigned long long)(a.false_hits - a.false_hits_in_band),
+                    (unsigned long long)(a.false_misses - a.false_misses_in_band), surface.c_str());
       }
       std::printf("\n");
     }
     if (with_truth)
       std::printf("(against the reference render: pixels whose miss/hit/unconverged status differs; |depth - reference "
                   "depth| where the reference hits and the method stopped (hit or unconverged); its sum relative to "
-                  "sphere tracing's, in the spirit of the paper's Table 1)\n");
+                  "sphere tracing's, in the spirit of the paper's Table 1; false hits and misses that no pixel cone "
+                  "explains; distance between the method's and the reference's hit points on the same surface, in pixel "
+                  "footprints. docs/tracers.md defines each measure)\n");
   }
   return finish(*ctx);
 }
@@ -250,6 +268,7 @@ void add_render_command(CLI::App& app, Run& run) {
                   "quadric tracing: phase 1 ends at steps shorter than this many cells")
       ->capture_default_str();
   add_prune_options(*cmd, o->prune);
+  add_start_option(*cmd, o->start);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_render(*o); }; });
 }

@@ -24,6 +24,7 @@ struct ViewOptions {
   std::string scene, method = "enhanced", size = "640x480", screenshot;
   int iterations = 64, frames = 0;
   PruneCli prune;
+  std::string start = "box";
   EngineOptions engine;
 };
 
@@ -72,6 +73,7 @@ int run_view(const ViewOptions& o) {
   settings.method = *first;
   settings.prune = prune;
   settings.prune_mode = parse_prune_mode(o.prune);
+  settings.from_camera = parse_start_modes(o.start).front();
   render::validate(settings);
 
   const engine::WindowSystem windows;
@@ -131,6 +133,7 @@ void add_view_command(CLI::App& app, Run& run) {
   cmd->add_option("--frames", o->frames, "quit after this many frames (0: run until closed)");
   cmd->add_option("--screenshot", o->screenshot, "write the last frame to this .png when quitting");
   add_prune_options(*cmd, o->prune);
+  add_start_option(*cmd, o->start);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_view(*o); }; });
 }

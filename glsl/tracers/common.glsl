@@ -55,8 +55,12 @@ struct TraceResult {
 // counts as a hit even if scene_size is 0.
 #define QT_FLT_MIN 1.17549435e-38
 
-// The cone tolerance eps(t) shared by the sphere, relaxed and enhanced tracers.
+// The cone tolerance eps(t) shared by the sphere, relaxed and enhanced tracers. QT_TEST_TOLERANCE_SCALE
+// deliberately breaks it, for the test that checks that the accuracy measure notices.
 float qt_tolerance(TraceParams params, float t) {
+#ifdef QT_TEST_TOLERANCE_SCALE
+    t *= QT_TEST_TOLERANCE_SCALE;
+#endif
     return max(max(t * params.pixel_radius, QT_EPS_FLOOR_REL * params.scene_size), QT_FLT_MIN);
 }
 

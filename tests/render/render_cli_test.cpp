@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -306,6 +307,41 @@ TEST(BenchCli, RowsForEveryMethodAndLimitWithAccuracy) {
               at(4, m)["vs_reference"]["mean_depth_error_rel_size"].get<double>() * 1.0001);
   }
   EXPECT_GT(at(4, "sphere")["unconverged"].get<int>(), 0);  // 4 iterations cannot converge everywhere
+}
+
+TEST(BenchCli, ReportMeasuresBothStartsAndClassifiesEveryDifference) {
+  const auto dir = test::temp_dir("bench-report");
+  auto r = run_qtrace({"bench", kScenes + "/spheres.json", "--methods", "sphere,quadric", "--iterations", "8,32",
+                       "--size", "48x36", "--repeat", "1", "--field-res", "8", "--field-rays", "64", "--start",
+                       "box,camera", "--report", dir + "/report"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/report/report.md"));
+  std::ifstream in(dir + "/report/results.json");
+  auto rows = nlohmann::json::parse(in);
+  ASSERT_EQ(rows.size(), 2u * 2u * 2u);  // starts x limits x methods
+  std::map<std::tuple<std::string, int, std::string>, nlohmann::json> by;
+  for (const auto& row : rows) {
+    const auto& a = row["vs_reference"];
+    // Every status difference is a false hit, a false miss or an unconverged ray, and each false
+    // hit or miss is either explained by the pixel cone or not.
+    EXPECT_EQ(a["false_hits"].get<int>(), a["false_hits_in_band"].get<int>() + a["false_hits_beyond"].get<int>());
+    EXPECT_EQ(a["false_misses"].get<int>(),
+              a["false_misses_in_band"].get<int>() + a["false_misses_beyond"].get<int>());
+    EXPECT_LE(a["false_hits"].get<int>() + a["false_misses"].get<int>(), a["status_differs"].get<int>());
+    EXPECT_LE(a["surface_error_px"]["median"].get<double>(), a["surface_error_px"]["p99"].get<double>());
+    EXPECT_LE(a["surface_error_px"]["p99"].get<double>(), a["surface_error_px"]["max"].get<double>());
+    by[{row["start"].get<std::string>(), row["iterations"].get<int>(), row["method"].get<std::string>()}] = row;
+  }
+  ASSERT_EQ(by.size(), rows.size());
+  // Marching from the eye costs more steps than starting where the ray enters the scene's box:
+  // every ray that misses the box is free in one and marched in the other.
+  for (const char* m : {"sphere", "quadric"}) {
+    SCOPED_TRACE(m);
+    const auto iterations = [&](const char* start) {
+      return by[std::make_tuple(std::string(start), 32, std::string(m))]["mean_iterations"].get<double>();
+    };
+    EXPECT_GT(iterations("camera"), iterations("box"));
+  }
 }
 
 TEST(BenchCli, BadOptionsAreExit2) {

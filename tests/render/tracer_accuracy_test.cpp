@@ -18,6 +18,7 @@
 
 #include "analytic.hpp"
 #include "gpu_fixture.hpp"
+#include "render/stats.hpp"
 #include "render_util.hpp"
 
 namespace qtrace {
@@ -135,6 +136,43 @@ TEST_F(TracerAccuracy, StrictHitMissAgreementAt512) {
       EXPECT_EQ(cmp.cone_violations, 0);
     }
   }
+}
+
+// The accuracy measure's classification (render/stats.hpp) on the closed-form scenes: every false hit
+// of sphere, relaxed and enhanced tracing lies in the cone band (the termination rule's own effect),
+// and every false miss is a graze. A tracer with a doubled tolerance produces false hits beyond the
+// band, which the measure must report.
+TEST_F(TracerAccuracy, ClassificationPutsEveryFalseHitInTheConeBand) {
+  constexpr int W = 128, H = 128;
+  std::uint64_t false_hits = 0, broken_beyond = 0;
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.name);
+    scene::Scene sc = scene::parse_json_scene(test::scene_json(c.prims), std::string(c.name) + ".json");
+    scene::Camera cam{{c.eye.x, c.eye.y, c.eye.z}, {c.target.x, c.target.y, c.target.z}, {0, 1, 0}, 50};
+    const auto truth = test::render(ctx(), sc, render::Method::reference, W, H, 1000, cam);
+    const render::TruthGeometry geometry{sc, cam};
+    for (auto m : {render::Method::sphere, render::Method::relaxed, render::Method::enhanced}) {
+      SCOPED_TRACE(std::string(render::method_name(m)));
+      const auto a = render::compare_to_truth(test::render(ctx(), sc, m, W, H, 256, cam).images, truth.images, &geometry);
+      EXPECT_EQ(a.false_hits_in_band, a.false_hits);
+      EXPECT_EQ(a.false_misses_in_band, a.false_misses);
+      EXPECT_GT(a.same_surface, std::uint64_t(W * H / 10));
+      false_hits += a.false_hits;
+    }
+    render::RenderSettings s;
+    s.method = render::Method::sphere;
+    s.width = W;
+    s.height = H;
+    s.max_iterations = 256;
+    s.camera = cam;
+    s.shade = false;
+    s.test_defines = {{"QT_TEST_TOLERANCE_SCALE", "2.0"}};
+    const auto broken = render::Renderer(ctx(), render::scene_shader(sc), s).render();
+    const auto b = render::compare_to_truth(broken.images, truth.images, &geometry);
+    broken_beyond += b.false_hits - b.false_hits_in_band;
+  }
+  EXPECT_GT(false_hits, 0u);     // there are silhouette false hits to classify
+  EXPECT_GT(broken_beyond, 0u);  // and the doubled tolerance is caught
 }
 
 // The tile size is a scheduling choice only: the images must be bit-identical.

@@ -301,9 +301,11 @@ TEST(scenegenJson, PrimitiveLimit) {
   };
   const scene::Scene ok = parse_json_scene(spheres(scene::kMaxPrimitives), "t.json");
   EXPECT_EQ(ok.primitive_count, scene::kMaxPrimitives);
-  // The 4097th sphere, on line 4098, is over the limit.
-  EXPECT_TRUE(error_is(json_error(spheres(scene::kMaxPrimitives + 1)), "t.json:4098:2:",
-                       {"more than 4096 primitives (the limit)", "(at /root/children/4096)"}));
+  // Sphere kMaxPrimitives + 1, on line kMaxPrimitives + 2, is over the limit.
+  const int n = scene::kMaxPrimitives;
+  EXPECT_TRUE(error_is(json_error(spheres(n + 1)), "t.json:" + std::to_string(n + 2) + ":2:",
+                       {"more than " + std::to_string(n) + " primitives (the limit)",
+                        "(at /root/children/" + std::to_string(n) + ")"}));
 }
 
 TEST(scenegenJson, NodeLimit) {
