@@ -69,6 +69,16 @@ struct FieldParams {
     vec4 build;    // x: absolute hit tolerance of the build rays; y: max steps per build ray; z, w: unused
 };
 
+// Push constant of the field build's ray pass: the build is split into chunks (a slab of grid-point
+// layers times a range of rays), each its own submission, so that a long build can report progress
+// and be cancelled between chunks, and no dispatch exceeds the work-group count limits.
+struct FieldRayChunk {
+    uint first_ray;  // the chunk's rays: first_ray .. first_ray + ray_count - 1
+    uint ray_count;
+    uint first_z;    // its grid-point layers: first_z .. first_z + (dispatched z groups) - 1
+    uint unused;
+};
+
 // Descriptor bindings (set 0) and work-group size of the field build (field/build_field.comp).
 #define QT_FIELD_BINDING_IMAGE 0   // rgba32f 3D storage image: the field, (d, n) then (d, (2 + k) n)
 #define QT_FIELD_BINDING_K_BITS 1  // storage buffer of uint: per grid point, the running min of k (ordered bits)

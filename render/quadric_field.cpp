@@ -46,7 +46,7 @@ struct Passes {
 }  // namespace
 
 QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings,
-                           SceneEval eval)
+                           SceneEval eval, const FieldProgress& progress)
     : settings_(settings), eval_(eval), layout_(field_layout(scene.bounds, settings.resolution)) {
   using namespace engine;
   if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
@@ -61,19 +61,21 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     buffers = SceneBuffers::for_eval(ctx, scene, eval);
   }
   Passes passes;
-  auto make = [&](const char* define) {
+  auto make = [&](const char* define, const PipelineDesc& d) {
     CompileStats cs;
     CompileRequest request{"field/build_field.comp", {{define, "1"}}, {}};
     add_scene_source(request, scene, eval);
     auto spirv = compile_compute(request, &cs);
     stats_.glslang_ms += cs.milliseconds;
-    auto p = std::make_unique<ComputePipeline>(ctx, spirv, desc);
+    auto p = std::make_unique<ComputePipeline>(ctx, spirv, d);
     stats_.pipeline_ms += p->creation_ms();
     return p;
   };
-  passes.init = make("QT_FIELD_PASS_INIT");
-  passes.rays = make("QT_FIELD_PASS_RAYS");
-  passes.finish = make("QT_FIELD_PASS_FINISH");
+  passes.init = make("QT_FIELD_PASS_INIT", desc);
+  PipelineDesc rays_desc = desc;
+  rays_desc.push_constant_size = sizeof(gpu::FieldRayChunk);
+  passes.rays = make("QT_FIELD_PASS_RAYS", rays_desc);
+  passes.finish = make("QT_FIELD_PASS_FINISH", desc);
 
   image_ = std::make_unique<Image>(ctx, ImageDesc{layout_.res.x, layout_.res.y, layout_.res.z,
                                                   vk::Format::eR32G32B32A32Sfloat, false, true});
@@ -97,7 +99,19 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   params_->upload(std::as_bytes(std::span(&fp, 1)));
 
   TimestampQueries stamps(ctx, 2);
-  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const FieldLayout& l, std::uint32_t rays) {
+  // One submission, timed on the GPU.
+  auto timed = [&](auto&& record) {
+    ctx.submit_and_wait([&](vk::CommandBuffer cb) {
+      stamps.reset(cb);
+      stamps.stamp(cb, 0);
+      record(cb);
+      compute_barrier(cb);
+      stamps.stamp(cb, 1);
+    });
+    return stamps.ms(0, 1);
+  };
+  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const FieldLayout& l, std::uint32_t rays,
+                 const FieldProgress* report) {
     for (auto* p : {passes.init.get(), passes.rays.get(), passes.finish.get()}) {
       p->set_storage_image(QT_FIELD_BINDING_IMAGE, img);
       p->set_storage_buffer(QT_FIELD_BINDING_K_BITS, bits);
@@ -106,29 +120,35 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     }
     const auto points = std::uint32_t(l.points());
     constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
-    ctx.submit_and_wait([&](vk::CommandBuffer cb) {
-      stamps.reset(cb);
-      stamps.stamp(cb, 0);
-      passes.init->dispatch(cb, (points + G - 1) / G, 1, 1);
-      compute_barrier(cb);
-      passes.rays->dispatch(cb, (rays + G - 1) / G, l.res.x * l.res.y, l.res.z);
-      compute_barrier(cb);
-      passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1);
-      compute_barrier(cb);
-      stamps.stamp(cb, 1);
-    });
-    return stamps.ms(0, 1);
+    double ms = timed([&](vk::CommandBuffer cb) { passes.init->dispatch(cb, (points + G - 1) / G, 1, 1); });
+    // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep the
+    // dispatch's x count within the 65535 that every device supports.
+    const std::uint32_t max_rays = std::max<std::uint32_t>(1, 65535u * G / l.res.x);
+    const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
+    const std::size_t total = std::size_t(l.res.z) * ray_chunks;
+    std::size_t done = 0;
+    for (std::uint32_t z = 0; z < l.res.z; ++z)
+      for (std::uint32_t first = 0; first < rays; first += max_rays) {
+        const gpu::FieldRayChunk chunk{first, std::min(max_rays, rays - first), z, 0};
+        const std::uint32_t groups = std::uint32_t((std::uint64_t(chunk.ray_count) * l.res.x + G - 1) / G);
+        ms += timed([&](vk::CommandBuffer cb) {
+          passes.rays->dispatch(cb, groups, l.res.y, 1, std::as_bytes(std::span(&chunk, 1)));
+        });
+        if (report && *report) (*report)(++done, total);
+      }
+    ms += timed([&](vk::CommandBuffer cb) { passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1); });
+    return ms;
   };
-  run(warm_image, warm_bits, warm_params, tiny, 1);
-  stats_.gpu_ms = run(*image_, k_bits, *params_, layout_, settings.rays);
+  run(warm_image, warm_bits, warm_params, tiny, 1, nullptr);
+  stats_.gpu_ms = run(*image_, k_bits, *params_, layout_, settings.rays, &progress);
 }
 
 QuadricField::~QuadricField() = default;
 
 std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
-                                               const RenderSettings& settings) {
+                                               const RenderSettings& settings, const FieldProgress& progress) {
   return std::make_shared<QuadricField>(ctx, scene, settings.field,
-                                        scene_eval(scene, settings.prune, false, settings.prune_mode));
+                                        scene_eval(scene, settings.prune, false, settings.prune_mode), progress);
 }
 
 }  // namespace qtrace::render

@@ -3,6 +3,7 @@
 // cubic cells over the scene's bounding box; per grid point the SDF value and an unbounding quadric
 // (docs/quadric-math.md).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -27,17 +28,23 @@ struct FieldLayout {
 FieldLayout field_layout(const scene::Aabb& scene_box, std::uint32_t resolution);
 
 struct FieldBuildStats {
-  double gpu_ms = 0;             // the three passes, timed after a warm-up on a 1-point grid (no JIT inside)
+  double gpu_ms = 0;             // the three passes (sum of their submissions), timed after a warm-up on a
+                                 // 1-point grid (no JIT inside)
   double glslang_ms = 0;         // the three passes' GLSL -> SPIR-V
   double pipeline_ms = 0;        // their vkCreateComputePipelines
   std::size_t bytes = 0;         // size of the field image
 };
 
+// Called after each chunk of the build (a layer of grid points) with the chunks done and their
+// total. It may throw to cancel the build: the field is then not constructed and nothing is left
+// on the device.
+using FieldProgress = std::function<void(std::size_t done, std::size_t total)>;
+
 class QuadricField {
  public:
   // The build evaluates the scene as `eval` says (render/scene_shader.hpp).
   QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings,
-               SceneEval eval = SceneEval::inline_glsl);
+               SceneEval eval = SceneEval::inline_glsl, const FieldProgress& progress = {});
   ~QuadricField();
 
   const FieldLayout& layout() const { return layout_; }
@@ -62,6 +69,6 @@ class QuadricField {
 // The field a render with `settings` uses: built from settings.field, evaluating the scene as the
 // render's methods do (pruned when settings.prune is on and the scene has a pruning grid).
 std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
-                                               const RenderSettings& settings);
+                                               const RenderSettings& settings, const FieldProgress& progress = {});
 
 }  // namespace qtrace::render

@@ -2,7 +2,7 @@
 // Builds the quadric field (paper Sec. 5) in three passes, chosen by a define:
 //   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
 //                         (central differences), stored as (d, n); the k accumulator is reset.
-//   QT_FIELD_PASS_RAYS    one invocation per (grid point, ray): sphere-trace the ray from p_c; at a hit,
+//   QT_FIELD_PASS_RAYS    one invocation per (ray, grid point), x fastest: sphere-trace the ray from p_c; at a hit,
 //                         solve for the k of the quadric through the hit (quadric_k_for_point) and
 //                         take the minimum over the point's rays with an atomic min on an
 //                         order-preserving integer encoding of the float.
@@ -26,6 +26,10 @@ layout(set = 0, binding = QT_FIELD_BINDING_K_BITS, std430) buffer KBits { uint k
 layout(set = 0, binding = QT_FIELD_BINDING_PARAMS, std140) uniform FieldUniform { FieldParams field_params; };
 
 #include "field/field.glsl"
+
+#ifdef QT_FIELD_PASS_RAYS
+layout(push_constant) uniform RayChunk { FieldRayChunk chunk; };
+#endif
 
 // Order-preserving map of floats to uints: a < b  <=>  ordered(a) < ordered(b).
 uint ordered(float f) {
@@ -67,11 +71,15 @@ void main() {
     k_bits[linear_index(i)] = ordered(ok ? K_NO_HIT : K_INVALID);
 
 #elif defined(QT_FIELD_PASS_RAYS)
-    uint ray = gl_GlobalInvocationID.x;
-    uvec3 i = uvec3(gl_GlobalInvocationID.y % field_params.res.x, gl_GlobalInvocationID.y / field_params.res.x,
-                    gl_GlobalInvocationID.z);
+    // Neighbouring invocations trace the same direction from neighbouring grid points along x:
+    // parallel rays meet the same surfaces after similar numbers of steps, and with pruning they
+    // pass through nearby cells, so a SIMD group's lanes stay together (measured: docs/pruning.md).
+    uint local_ray = gl_GlobalInvocationID.x / field_params.res.x;
+    if (local_ray >= chunk.ray_count) return;
+    uint ray = chunk.first_ray + local_ray;
+    uvec3 i = uvec3(gl_GlobalInvocationID.x % field_params.res.x, gl_GlobalInvocationID.y,
+                    chunk.first_z + gl_GlobalInvocationID.z);
     uint rays = field_params.res.w;
-    if (ray >= rays || i.y >= field_params.res.y) return;
     vec4 texel = imageLoad(field_image, ivec3(i));
     vec3 n = texel.yzw;
     if (dot(n, n) < 0.25) return;  // no axis: already invalid

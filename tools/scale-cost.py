@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Measures what a scene costs as its primitive count grows (docs/pruning.md, "Scale"): the size of
+the generated GLSL (the scene as inline code, which the ground truth compiles) and of the SPIR-V
+of the render pass actually compiled, glslang, pipeline creation, the first dispatch (which includes lavapipe's LLVM
+JIT), the pruning build, one timed frame, the time to the first image and the peak memory, with
+pruning on and off, for random scenes of spheres and boxes (tools/random-scene.py).
+
+Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--method sphere]
+                           [--prune on,off] [--timeout 900] [--field-rays R] N [N ...] > table.md
+
+Each measurement is one `qtrace render ... --stats` process; "first image" is that process's wall
+time, from start to exit, and "peak RSS" its maximum resident set. A run that exceeds the timeout
+is reported as such rather than left out.
+"""
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run_one(args, scene, prune, out):
+    stats = os.path.join(out, "stats.json")
+    cmd = [args.qtrace, "render", scene, "--method", args.method, "--size", args.size, "--iterations", "32",
+           "--repeat", "3", "--prune", prune, "--stats", stats] + args.extra
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    start = time.monotonic()
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=args.timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"over {args.timeout} s"
+    wall = time.monotonic() - start
+    # ru_maxrss of the children is the largest so far; processes run one at a time and grow with N.
+    rss = max(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, before)
+    if p.returncode != 0:
+        return None, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
+    with open(stats) as f:
+        s = json.load(f)
+    s["_wall_s"] = wall
+    s["_rss_mib"] = rss / 1024.0
+    return s, None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("counts", type=int, nargs="+")
+    ap.add_argument("--qtrace", default=os.path.join(HERE, "..", "build", "tools", "qtrace"))
+    ap.add_argument("--size", default="320x240")
+    ap.add_argument("--method", default="sphere")
+    ap.add_argument("--prune", default="on,off")
+    ap.add_argument("--timeout", type=int, default=900)
+    ap.add_argument("--field-rays", type=int, help="quadric methods: rays per field grid point")
+    args = ap.parse_args()
+    args.extra = ["--field-rays", str(args.field_rays)] if args.field_rays else []
+
+    print(f"`qtrace render --method {args.method} --size {args.size} --iterations 32 --repeat 3`, "
+          "random spheres and boxes (tools/random-scene.py N 1)\n")
+    print("| primitives | prune | eval | scene GLSL KiB | SPIR-V KiB | glslang ms | pipeline ms | first dispatch ms | prune build ms "
+          "| tape MiB | prims/eval | field build ms | frame ms | first image s | peak RSS MiB |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as out:
+        for n in args.counts:
+            scene = os.path.join(out, f"random{n}.json")
+            with open(scene, "w") as f:
+                subprocess.run([sys.executable, os.path.join(HERE, "random-scene.py"), str(n), "1"], stdout=f,
+                               check=True)
+            for prune in args.prune.split(","):
+                s, err = run_one(args, scene, prune, out)
+                if err:
+                    print(f"| {n} | {prune} | - | - | - | - | - | - | - | - | - | - | - | - | {err} |", flush=True)
+                    continue
+                c, p, g = s["compile_ms"], s.get("prune", {}), s["gpu_ms"]
+                pruned = p.get("eval") == "pruned"
+                build = f"{p['build_ms'] + p['tape_ms']:.0f}" if pruned else "-"
+                tape = f"{p['bytes'] / 2**20:.1f}" if pruned else "-"
+                field = f"{s['field']['build_gpu_ms']:.0f}" if "field" in s else "-"
+                active = p.get("mean_active_primitives", s["scene"]["primitives"])
+                print(f"| {n} | {prune} | {p.get('eval', '-')} | {c['scene_glsl_bytes'] / 1024:.0f} | {c['spirv_words'] * 4 / 1024:.0f} | "
+                      f"{c['glslang']:.0f} | {c['pipeline']:.0f} | {g['warmup']:.0f} | {build} | {tape} | "
+                      f"{active:.1f} | {field} | {g['median']:.1f} | {s['_wall_s']:.1f} | {s['_rss_mib']:.0f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
