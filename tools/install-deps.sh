@@ -10,6 +10,7 @@ PKGS=(
   libopenimageio-dev openimageio-tools libglm-dev libglfw3-dev
   libgtest-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   xvfb xauth openscad
+  python3-matplotlib
 )
 
 # tools/fuzz.sh only: clang and its runtime libraries (libFuzzer, the sanitizers).
