@@ -46,6 +46,14 @@ void write_exr(StagedOutputs& outputs, const fs::path& path, int width, int heig
   write_image(outputs, path, exr_spec(width, height, channels), data.data());
 }
 
+void write_exr(StagedOutputs& outputs, const fs::path& path, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& data,
+               const ImageAttributes& attributes) {
+  OIIO::ImageSpec spec = exr_spec(width, height, channels);
+  for (const auto& [name, value] : attributes) spec.attribute(name, value);
+  write_image(outputs, path, spec, data.data());
+}
+
 void write_exr(const fs::path& path, int width, int height, const std::vector<std::string>& channels,
                const std::vector<float>& data) {
   StagedOutputs outputs;
@@ -61,6 +69,8 @@ FloatImage read_float_image(const fs::path& path) {
   img.width = spec.width;
   img.height = spec.height;
   img.channels = spec.channelnames;
+  for (const auto& a : spec.extra_attribs)
+    if (a.type() == OIIO::TypeDesc::STRING) img.attributes.emplace_back(a.name().string(), a.get_string());
   img.data.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
     throw OutputError(path.string() + ": " + in->geterror());

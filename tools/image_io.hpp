@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "output_file.hpp"
@@ -22,10 +23,18 @@ void write_exr(const std::filesystem::path& path, int width, int height, const s
 void write_exr(StagedOutputs& outputs, const std::filesystem::path& path, int width, int height,
                const std::vector<std::string>& channels, const std::vector<float>& data);
 
+// Text metadata of an image file (EXR header attributes), as (name, value) pairs.
+using ImageAttributes = std::vector<std::pair<std::string, std::string>>;
+// The same with header attributes, e.g. {"qtrace:res", "16 5 16"}.
+void write_exr(StagedOutputs& outputs, const std::filesystem::path& path, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& data,
+               const ImageAttributes& attributes);
+
 struct FloatImage {
   int width = 0, height = 0;
   std::vector<std::string> channels;
   std::vector<float> data;  // interleaved
+  ImageAttributes attributes;  // the file's string attributes
 };
 FloatImage read_float_image(const std::filesystem::path& path);
 
