@@ -11,6 +11,7 @@ add_library(qtrace_render STATIC
   images.hpp
   gpu_interface.hpp
   quadric_field.cpp quadric_field.hpp
+  field_inspect.cpp field_inspect.hpp
   renderer.cpp renderer.hpp
   stats.cpp stats.hpp
   smoke.cpp smoke.hpp)
