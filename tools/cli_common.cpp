@@ -120,6 +120,10 @@ void add_engine_options(CLI::App& cmd, EngineOptions& opts) {
   cmd.add_flag("--validation", opts.validation, "enable VK_LAYER_KHRONOS_validation (also QTRACE_VALIDATION=1)");
 }
 
+void add_quiet_option(CLI::App& cmd, bool& quiet) {
+  cmd.add_flag("--quiet", quiet, "no progress line on stderr (one is drawn only when stderr is a terminal)");
+}
+
 std::unique_ptr<engine::Context> make_context(const EngineOptions& opts) {
   engine::ContextOptions o;
   o.validation = opts.validation;

@@ -63,6 +63,10 @@ struct EngineOptions {
 void add_engine_options(CLI::App& cmd, EngineOptions& opts);
 std::unique_ptr<engine::Context> make_context(const EngineOptions& opts);
 
+// --quiet (render, bench, field): no progress line on stderr (tools/progress.hpp; it is drawn only
+// on a terminal anyway).
+void add_quiet_option(CLI::App& cmd, bool& quiet);
+
 // "llvmpipe (LLVM 15.0.6, 256 bits) / llvmpipe: Mesa 22.3.6 (LLVM 15.0.6), Vulkan 1.3.230"
 std::string device_line(const engine::Context& ctx);
 

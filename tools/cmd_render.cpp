@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "image_io.hpp"
+#include "progress.hpp"
 #include "render/renderer.hpp"
 #include "render/scene_shader.hpp"
 #include "render/stats.hpp"
@@ -31,6 +32,7 @@ struct RenderOptions {
   std::string field_unit = "world";
   PruneCli prune;
   EngineOptions engine;
+  bool quiet = false;
 };
 
 // With several methods, "out.png" becomes "out-sphere.png", "out-relaxed.png", ...
@@ -139,11 +141,21 @@ int run_render(const RenderOptions& o) {
 
   std::vector<Row> rows;
   std::shared_ptr<const render::QuadricField> field;  // built once, shared by the quadric methods
+  Progress progress(!o.quiet);
   for (auto m : order) {
+    const bool build_field = render::uses_field(m) && !field;
+    progress.update(fmt::format("{} | {} | {} it | {}/{} methods | {}{}", fs::path(o.scene).stem().string(),
+                                render::method_name(m), o.iterations, rows.size(), order.size(),
+                                Progress::format_seconds(progress.elapsed_s()),
+                                build_field ? fmt::format(" | building the quadric field: {} points x {} rays ...",
+                                                          render::field_layout(shader.bounds, o.field.resolution).points(),
+                                                          o.field.rays)
+                                            : ""));
     settings.method = m;
-    if (render::uses_field(m) && !field) field = render::make_field(*ctx, shader, settings);
+    if (build_field) field = render::make_field(*ctx, shader, settings);
     render::Renderer renderer(*ctx, shader, settings, render::uses_field(m) ? field : nullptr);
     Row row{m, renderer.render(), {}, {}};
+    progress.finish();  // before this method's lines on stdout
     row.counts = render::count_rays(row.result.images, sc.primitive_count);
     const auto& result = row.result;
     const auto& counts = row.counts;
@@ -251,6 +263,7 @@ void add_render_command(CLI::App& app, Run& run) {
       ->capture_default_str();
   add_prune_options(*cmd, o->prune);
   add_engine_options(*cmd, o->engine);
+  add_quiet_option(*cmd, o->quiet);
   cmd->callback([o, &run] { run = [o] { return run_render(*o); }; });
 }
 
