@@ -8,7 +8,7 @@ add_library(qtrace::io ALIAS qtrace_io)
 
 add_executable(qtrace
   main.cpp commands.hpp cli_common.cpp cli_common.hpp
-  cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp cmd_view.cpp cmd_bench.cpp
+  cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp cmd_view.cpp cmd_bench.cpp cmd_field.cpp
   progress.cpp progress.hpp)
 target_include_directories(qtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(qtrace PRIVATE qtrace::render qtrace::io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt qtrace_warnings)

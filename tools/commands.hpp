@@ -15,5 +15,6 @@ void add_render_command(CLI::App& app, Run& run);
 void add_emit_glsl_command(CLI::App& app, Run& run);
 void add_view_command(CLI::App& app, Run& run);
 void add_bench_command(CLI::App& app, Run& run);
+void add_field_command(CLI::App& app, Run& run);
 
 }  // namespace qtrace::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cli::add_render_command(app, run);
   cli::add_emit_glsl_command(app, run);
   cli::add_bench_command(app, run);
+  cli::add_field_command(app, run);
   cli::add_view_command(app, run);
   cli::add_smoke_command(app, run);
 

@@ -1,0 +1,162 @@
+// `qtrace field` as a user runs it: the EXR holds exactly the field a render uses (built here again
+// through the render layer, read back from the GPU and decoded independently of render/field_inspect),
+// the slices and the statistics are written, and bad options give exit code 2, one clear message and
+// no output.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gpu_fixture.hpp"
+#include "render/quadric_field.hpp"
+#include "render/scene_shader.hpp"
+#include "run_cli.hpp"
+#include "scenegen/scene.hpp"
+#include "tools/image_io.hpp"
+
+namespace qtrace {
+namespace {
+namespace fs = std::filesystem;
+using test::run_qtrace;
+
+const std::string kScenes = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes").string();
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string attribute(const io::FloatImage& img, const std::string& name) {
+  for (const auto& [n, v] : img.attributes)
+    if (n == name) return v;
+  ADD_FAILURE() << "no attribute " << name;
+  return "";
+}
+
+int channel(const io::FloatImage& img, const std::string& name) {
+  for (std::size_t i = 0; i < img.channels.size(); ++i)
+    if (img.channels[i] == name) return int(i);
+  ADD_FAILURE() << "no channel " << name;
+  return 0;
+}
+
+class FieldCli : public test::GpuTest {};
+
+TEST_F(FieldCli, ExrChannelsEqualTheFieldTheRendererUses) {
+  const auto dir = test::temp_dir("field-exr");
+  const std::string scene = kScenes + "/demo.json";
+  auto r = run_qtrace({"field", scene, "--field-res", "8", "--field-rays", "64", "-o", dir + "/f.exr", "--slices",
+                       dir + "/slices", "--stats", dir + "/s.json", "--verify", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "quadric field 8x")) << r.output;
+  EXPECT_TRUE(contains(r.output, "verify: 20 samples")) << r.output;
+  EXPECT_FALSE(contains(r.output, "\r")) << "a progress line reached a pipe";
+
+  // The same field as `qtrace render` builds it: the CLI's default prune options, settings.field.
+  const auto sc = scene::load_scene(scene);
+  render::PruneOptions prune;
+  prune.grid.resolution = render::kDefaultPruneResolution;
+  const auto shader = render::scene_shader(sc, prune);
+  render::RenderSettings settings;
+  settings.field.resolution = 8;
+  settings.field.rays = 64;
+  const auto field = render::make_field(ctx(), shader, settings);
+  const auto& l = field->layout();
+  const std::vector<float> texels = field->download();
+
+  const auto exr = io::read_float_image(dir + "/f.exr");
+  ASSERT_EQ(exr.width, int(l.res.x));
+  ASSERT_EQ(exr.height, int(l.res.y * l.res.z));
+  EXPECT_EQ(attribute(exr, "qtrace:res"),
+            std::to_string(l.res.x) + " " + std::to_string(l.res.y) + " " + std::to_string(l.res.z));
+  std::istringstream lo(attribute(exr, "qtrace:lo"));
+  glm::dvec3 exr_lo;
+  lo >> exr_lo.x >> exr_lo.y >> exr_lo.z;
+  EXPECT_EQ(exr_lo, l.lo);  // written with 17 digits: exact
+  EXPECT_EQ(std::stod(attribute(exr, "qtrace:cell")), l.cell);
+  EXPECT_EQ(attribute(exr, "qtrace:eval"), render::scene_eval_name(field->eval()));
+  EXPECT_EQ(attribute(exr, "qtrace:rays"), "64");
+
+  const int cd = channel(exr, "d"), ck = channel(exr, "k"), cv = channel(exr, "valid");
+  const int cn[3] = {channel(exr, "n.x"), channel(exr, "n.y"), channel(exr, "n.z")};
+  const std::size_t nc = exr.channels.size();
+  std::size_t valid = 0, invalid = 0;
+  for (std::uint32_t z = 0; z < l.res.z; ++z)
+    for (std::uint32_t y = 0; y < l.res.y; ++y)
+      for (std::uint32_t x = 0; x < l.res.x; ++x) {
+        // The texel as the renderer stores it: (d, (2 + k) n), decoded as field_decode does.
+        const float* t = &texels[((std::size_t(z) * l.res.y + y) * l.res.x + x) * 4];
+        const float len = std::sqrt(t[1] * t[1] + t[2] * t[2] + t[3] * t[3]);
+        const bool is_valid = len >= 0.5f;
+        // The documented layout: row z * res.y + y from the top, column x.
+        const float* px = &exr.data[((std::size_t(z) * l.res.y + y) * l.res.x + x) * nc];
+        SCOPED_TRACE(::testing::Message() << "grid point " << x << " " << y << " " << z);
+        EXPECT_EQ(px[cd], t[0]);
+        EXPECT_EQ(px[cv], is_valid ? 1.0f : 0.0f);
+        if (is_valid) {
+          ++valid;
+          EXPECT_NEAR(px[ck], std::clamp(len - 2.0f, -1.0f, 1.0f), 1e-6f);
+          for (int c = 0; c < 3; ++c) EXPECT_NEAR(px[cn[c]], t[1 + c] / len, 1e-6f);
+        } else {
+          ++invalid;  // documented: k = -1 (what field_decode returns), n = 0
+          EXPECT_EQ(px[ck], -1.0f);
+          for (int c = 0; c < 3; ++c) EXPECT_EQ(px[cn[c]], 0.0f);
+        }
+      }
+  EXPECT_GT(valid, 0u);
+
+  std::ifstream in(dir + "/s.json");
+  const auto stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["k"]["valid"].get<std::size_t>(), valid);
+  EXPECT_EQ(stats["k"]["invalid"].get<std::size_t>(), invalid);
+  EXPECT_EQ(stats["field"]["points"].get<std::size_t>(), l.points());
+  EXPECT_EQ(stats["field"]["rays_per_point"].get<int>(), 64);
+  const auto& v = stats["verify"];
+  EXPECT_EQ(v["points_checked"].get<std::size_t>(), valid);
+  EXPECT_LE(v["samples"].get<std::uint64_t>(), 20 * valid);
+  EXPECT_EQ(v["samples"].get<std::uint64_t>() == 20 * valid, v["points_short"].get<std::size_t>() == 0);
+  EXPECT_EQ(v["wrong_side"].get<std::uint64_t>(),
+            v["inside_solid"].get<std::uint64_t>() + v["outside_solid"].get<std::uint64_t>());
+  EXPECT_EQ(v["failing_points"].size(), v["points_failing"].get<std::size_t>());
+
+  for (const char* q : {"d", "k"})
+    for (const char* a : {"x", "y", "z"}) {
+      const auto png = dir + "/slices/" + q + "-" + a + ".png";
+      ASSERT_TRUE(fs::exists(png)) << png;
+      const auto img = io::read_float_image(png);
+      EXPECT_GE(img.width, 256) << png;  // an 8-point grid drawn legibly
+    }
+}
+
+TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
+  const auto dir = test::temp_dir("field-bad");
+  const std::string scene = kScenes + "/spheres.json";
+  const std::string exr = dir + "/f.exr";
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> cases = {
+      {{"field", scene, "--field-res", "1", "-o", exr}, "--field-res"},
+      {{"field", scene, "--field-rays", "0", "-o", exr}, "--field-rays"},
+      {{"field", scene, "--field-unit", "inches", "-o", exr}, "--field-unit"},
+      {{"field", scene, "--field-margin", "-1", "-o", exr}, "--field-margin"},
+      {{"field", scene, "--verify", "-5", "-o", exr}, "--verify"},
+      {{"field", scene, "--prune", "maybe", "-o", exr}, "--prune"},
+      {{"field", scene, "-o", dir + "/f.png"}, ".exr"},
+      {{"field", scene, "-o", exr, "--stats", dir + "/s.txt"}, ".json"},
+      {{"field", scene, "-o", dir + "/no/such/folder/f.exr"}, "no/such/folder"},
+      {{"field", scene, "-o", exr, "--slices", dir + "/missing/parent/slices"}, "missing/parent"},
+      {{"field", dir + "/missing.json", "-o", exr}, "missing.json"},
+  };
+  for (const auto& c : cases) {
+    auto r = run_qtrace(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, c.message)) << "expected '" << c.message << "' in: " << r.output;
+  }
+  for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace qtrace
