@@ -13,9 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "gpu_fixture.hpp"
+#include "render/field_inspect.hpp"
 #include "render/quadric_field.hpp"
 #include "render/scene_shader.hpp"
 #include "run_cli.hpp"
+#include "scenegen/cpu_reference.hpp"
 #include "scenegen/scene.hpp"
 #include "tools/image_io.hpp"
 
@@ -127,6 +129,55 @@ TEST_F(FieldCli, ExrChannelsEqualTheFieldTheRendererUses) {
       const auto img = io::read_float_image(png);
       EXPECT_GE(img.width, 256) << png;  // an 8-point grid drawn legibly
     }
+}
+
+// The CPU side test of `--verify` and the GPU build agree on what the decoded quadrics mean (axis,
+// unit, sides): the build's own rays, replayed on the CPU in double (the same Fibonacci directions,
+// sphere tracing with |sdf| to the build's hit tolerance), hit the surface only outside E(k). Without
+// the margin the quadrics are tight: the hits that set k fall in E(k + 2 margin).
+TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
+  const auto sc = scene::load_scene(kScenes + "/demo.json");
+  render::RenderSettings settings;
+  settings.field.resolution = 8;
+  settings.field.rays = 64;
+  const auto field = render::make_field(ctx(), render::scene_shader(sc), settings);
+  const auto points = render::decode_field(field->download());
+  const auto& l = field->layout();
+  const glm::dvec3 lo = l.lo, hi = l.lo + glm::dvec3(l.res) * l.cell;
+  const std::uint32_t rays = settings.field.rays;
+  const double margin = settings.field.k_margin;
+  std::size_t hits = 0, in_e = 0, in_e_without_margin = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    if (!p.valid) continue;
+    const glm::uvec3 gi(std::uint32_t(i % l.res.x), std::uint32_t(i / l.res.x % l.res.y),
+                        std::uint32_t(i / (std::size_t(l.res.x) * l.res.y)));
+    const glm::dvec3 pc = render::field_position(l, gi);
+    const double unit = render::field_unit(l, settings.field, p.d);
+    for (std::uint32_t ray = 0; ray < rays; ++ray) {
+      const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
+      const double phi = ray * 2.39996322972865332;
+      const glm::dvec3 v(rho * std::cos(phi), rho * std::sin(phi), z);
+      const glm::dvec3 t_far = glm::max((lo - pc) / v, (hi - pc) / v);
+      const double t_exit = std::min({t_far.x, t_far.y, t_far.z});
+      double t = 0;
+      bool hit = false;
+      for (std::uint32_t step = 0; step < settings.field.build_steps && !hit && t <= t_exit; ++step) {
+        const double r = std::abs(scene::sdf(sc, pc + t * v));
+        hit = r < settings.field.hit_tolerance * l.cell;
+        if (!hit) t += r;
+      }
+      if (!hit) continue;
+      ++hits;
+      const glm::dvec3 q = t * v / unit;
+      in_e += render::quadric_empty_side(p.k, glm::dvec3(p.n), q);
+      in_e_without_margin += render::quadric_empty_side(p.k + 2 * margin, glm::dvec3(p.n), q);
+    }
+  }
+  std::printf("  %zu hits: %zu in E(k), %zu in E(k + 2 margin)\n", hits, in_e, in_e_without_margin);
+  EXPECT_GT(hits, 1000u);
+  EXPECT_EQ(in_e, 0u);
+  EXPECT_GT(in_e_without_margin, 0u);
 }
 
 TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
