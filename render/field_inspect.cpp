@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -169,6 +170,22 @@ Proposal proposal_for(double k, const glm::dvec3& n, const glm::dvec3& pivot, do
   return p;
 }
 
+// The first point of the segment from `from` to `to` that lies within `tolerance` of the surface, by
+// sphere tracing with |sdf| (a lower bound of the distance to the surface, so no crossing is stepped
+// over); nullopt if the steps run out first.
+std::optional<glm::dvec3> first_surface_point(const scene::Scene& scene, const glm::dvec3& from, const glm::dvec3& to,
+                                              double tolerance) {
+  const double length = glm::length(to - from);
+  const glm::dvec3 v = (to - from) / length;
+  double t = 0;
+  for (int step = 0; step < 4096 && t <= length; ++step) {
+    const double r = std::abs(scene::sdf(scene, from + t * v));
+    if (r < tolerance) return from + t * v;
+    t += r;
+  }
+  return std::nullopt;
+}
+
 PointVerification verify_point(const scene::Scene& scene, const FieldLayout& l, const FieldSettings& s,
                                const FieldPoint& fp, std::size_t index, glm::uvec3 gi, const VerifySettings& v,
                                double tolerance) {
@@ -208,6 +225,16 @@ PointVerification verify_point(const scene::Scene& scene, const FieldLayout& l, 
       ++out.unremovable;
     else
       out.extra_margin = std::max(out.extra_margin, k - keep);
+    // Seen from the pivot, or behind surface that lies in S? (Steps that run out count as seen.)
+    const auto h = first_surface_point(scene, pivot, p, tolerance);
+    const glm::dvec3 hq = h ? (*h - pivot) / unit : q;
+    if (!quadric_empty_side(k, n, hq)) continue;
+    ++out.seen;
+    const double keep_seen = largest_k_without(k, n, hq);
+    if (std::isnan(keep_seen))
+      ++out.seen_unremovable;
+    else
+      out.seen_extra_margin = std::max(out.seen_extra_margin, k - keep_seen);
   }
   out.draws = draws;
   return out;
@@ -268,6 +295,10 @@ FieldVerification verify_field(const scene::Scene& scene, const FieldLayout& lay
     out.wrong_side += r.wrong_side;
     (points[r.index].d < 0 ? out.outside_solid : out.inside_solid) += r.wrong_side;
     out.unremovable += r.unremovable;
+    out.seen += r.seen;
+    out.seen_unremovable += r.seen_unremovable;
+    out.seen_extra_margin = std::max(out.seen_extra_margin, r.seen_extra_margin);
+    out.points_seen += r.seen > 0;
     out.points_short += r.samples < verify.samples;
     if (r.wrong_side == 0) continue;
     ++out.points_failing;
@@ -326,7 +357,10 @@ std::string field_stats_json(const FieldReportContext& ctx, const QuadricField& 
                          {"k", points[p.index].k},
                          {"wrong_side", p.wrong_side},
                          {"unremovable", p.unremovable},
-                         {"extra_margin", p.extra_margin}});
+                         {"extra_margin", p.extra_margin},
+                         {"seen", p.seen},
+                         {"seen_unremovable", p.seen_unremovable},
+                         {"seen_extra_margin", p.seen_extra_margin}});
     }
     j["verify"] = {{"samples_per_point", v.samples_per_point},
                    {"region", "the empty side E of each valid grid point's quadric, within the grid's box"},
@@ -342,6 +376,11 @@ std::string field_stats_json(const FieldReportContext& ctx, const QuadricField& 
                    {"unremovable", v.unremovable},
                    {"extra_margin", v.extra_margin},
                    {"margin_needed", double(s.k_margin) + v.extra_margin},
+                   {"points_seen", v.points_seen},
+                   {"seen", v.seen},
+                   {"seen_unremovable", v.seen_unremovable},
+                   {"seen_extra_margin", v.seen_extra_margin},
+                   {"seen_margin_needed", double(s.k_margin) + v.seen_extra_margin},
                    {"failing_points", failing}};
   }
   return j.dump(2) + "\n";

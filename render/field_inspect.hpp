@@ -67,7 +67,10 @@ double largest_k_without(double k, const glm::dvec3& n, const glm::dvec3& q);
 // E must hold no surface. Points of E next to the pivot lie within the ball of radius |d| around it,
 // on the pivot's side of the surface, and E is connected, so all of E must lie on that side: outside
 // the solid for a grid point outside it (d >= 0), inside for one inside (d < 0). A sample on the
-// other side is a failure of the quadric.
+// other side is a failure of the quadric. The build only sees surface that its rays reach from the
+// pivot, so each failure is also classified: seen from the pivot (the first surface point on the way
+// from the pivot to the sample lies in E: the rays missed it between them) or behind surface that
+// lies in S (the far side of a solid whose near side the rays found).
 struct VerifySettings {
   std::uint32_t samples = 1000;  // points drawn inside E per valid grid point
   // A sample is on the other side when sign(d) * sdf < -tolerance; negative: the build's hit tolerance
@@ -86,6 +89,11 @@ struct PointVerification {
   std::uint32_t wrong_side = 0;   // of them on the other side of the surface than the grid point
   std::uint32_t unremovable = 0;  // of those, inside E(-1): no k removes them
   double extra_margin = 0;      // how much lower k must go for every removable one to leave E
+  // Of the failures, those seen from the pivot: the first surface point on the segment from the
+  // pivot to the sample lies in E as well (the others lie behind surface that is in S). The same
+  // two numbers for those surface points.
+  std::uint32_t seen = 0, seen_unremovable = 0;
+  double seen_extra_margin = 0;
 };
 
 struct FieldVerification {
@@ -99,6 +107,9 @@ struct FieldVerification {
   std::uint64_t inside_solid = 0;   // samples inside the solid, at grid points outside it (d >= 0)
   std::uint64_t outside_solid = 0;  // samples outside the solid, at grid points inside it (d < 0)
   double extra_margin = 0;          // the largest per-point extra_margin
+  std::size_t points_seen = 0;      // points with a failure seen from the pivot
+  std::uint64_t seen = 0, seen_unremovable = 0;
+  double seen_extra_margin = 0;     // the largest per-point seen_extra_margin
   std::vector<PointVerification> failing;  // the failing points, by index
 };
 

@@ -127,10 +127,19 @@ void print_verification(const render::QuadricField& field, const std::vector<ren
               (unsigned long long)v.outside_solid);
   if (v.unremovable) std::printf("; %llu lie in E at k = -1, which no k removes", (unsigned long long)v.unremovable);
   std::printf("\n");
+  const double margin = field.settings().k_margin;
+  if (v.wrong_side > 0)
+    std::printf("  %llu of them at %zu points are seen from the grid point: the first surface point on the way there lies "
+                "in E too; the others lie behind surface that is in S\n",
+                (unsigned long long)v.seen, v.points_seen);
   if (v.wrong_side > v.unremovable)
     std::printf("  smallest k margin that removes them all: %.4g more, %.4g in all (--field-margin %g)\n", v.extra_margin,
-                double(field.settings().k_margin) + v.extra_margin, double(field.settings().k_margin));
-  else if (v.wrong_side == 0)
+                margin + v.extra_margin, double(margin));
+  if (v.seen > v.seen_unremovable)
+    std::printf("  smallest k margin that removes the surface points seen in E: %.4g more, %.4g in all%s\n",
+                v.seen_extra_margin, margin + v.seen_extra_margin,
+                v.seen_unremovable ? fmt::format(" ({} of them lie in E at k = -1)", v.seen_unremovable).c_str() : "");
+  if (v.wrong_side == 0)
     std::printf("  no sample failed: the margin %g suffices for these samples\n",
                 double(field.settings().k_margin));
   auto worst = v.failing;
@@ -141,9 +150,10 @@ void print_verification(const render::QuadricField& field, const std::vector<ren
   for (const auto& p : worst) {
     const glm::uvec3 gi(std::uint32_t(p.index % l.res.x), std::uint32_t(p.index / l.res.x % l.res.y),
                         std::uint32_t(p.index / (std::size_t(l.res.x) * l.res.y)));
-    std::printf("  grid point (%u, %u, %u) at %s: k %.4g, d %.4g: %u of %u samples failed, needs %.4g more margin%s\n",
+    std::printf("  grid point (%u, %u, %u) at %s: k %.4g, d %.4g: %u of %u samples failed (%u seen), needs %.4g more "
+                "margin%s\n",
                 gi.x, gi.y, gi.z, fmt_vec(render::field_position(l, gi)).c_str(), double(points[p.index].k),
-                double(points[p.index].d), p.wrong_side, p.samples, p.extra_margin,
+                double(points[p.index].d), p.wrong_side, p.samples, p.seen, p.extra_margin,
                 p.unremovable ? fmt::format(" ({} not removable)", p.unremovable).c_str() : "");
   }
 }

@@ -78,7 +78,8 @@ class OnePointField : public ::testing::Test {
     layout.res = glm::uvec3(1);
   }
 
-  render::FieldVerification verify(double k, glm::dvec3 n, std::uint32_t samples) {
+  render::FieldVerification verify(double k, glm::dvec3 n, std::uint32_t samples) { return verify(scene, k, n, samples); }
+  render::FieldVerification verify(const scene::Scene& solid, double k, glm::dvec3 n, std::uint32_t samples) {
     render::FieldPoint p;
     p.d = 0.5f;
     p.k = float(k);
@@ -87,7 +88,7 @@ class OnePointField : public ::testing::Test {
     render::VerifySettings v;
     v.samples = samples;
     v.threads = 2;
-    return render::verify_field(scene, layout, settings, {p}, v);
+    return render::verify_field(solid, layout, settings, {p}, v);
   }
 };
 
@@ -109,6 +110,15 @@ TEST_F(OnePointField, AxisTowardsTheSolidFindsTheMarginThatRemovesEveryFailure) 
   std::printf("  extra margin %.6f, at most %.6f\n", v.extra_margin, k - k_lowest);
   EXPECT_LE(v.extra_margin, k - k_lowest + 1e-9);
   EXPECT_GE(v.extra_margin, k - k_lowest - 0.02);
+  // The plane is seen from the pivot everywhere: the failures are where the segment to them crosses
+  // the plane (at z = 0.498, the first point within the tolerance) outside S, which needs at most as
+  // much as the corner there.
+  const double zs = 0.5 - kTolerance, bs = 2 * zs * zs - zs;
+  const double k_seen = (-bs + std::sqrt(bs * bs + 8 * zs * zs)) / 4;
+  EXPECT_GT(v.seen, 0u);
+  EXPECT_LE(v.seen, v.wrong_side);
+  EXPECT_LE(v.seen_extra_margin, k - k_seen + 1e-9);
+  EXPECT_GE(v.seen_extra_margin, k - k_seen - 0.02);
   // Every k up to k_lowest keeps the solid out of E.
   EXPECT_EQ(verify(k_lowest - 1e-6, kAxis, 20000).wrong_side, 0u);
   EXPECT_EQ(verify(0.0, kAxis, 20000).wrong_side, 0u);
@@ -134,6 +144,24 @@ TEST_F(OnePointField, SamplesAreUniformInEWithinTheBox) {
   // E(-1) lies inside E(-0.9): some of the failures no k removes, not all.
   EXPECT_GT(v.unremovable, 0u);
   EXPECT_LT(v.unremovable, v.wrong_side);
+}
+
+TEST_F(OnePointField, FailuresBehindSurfaceInSAreNotSeen) {
+  // A taller box, z in [-1, 3], and a slab z in [0.5, 2]; k = 1: S is the ball of diameter 1 ahead
+  // of the pivot, which holds the slab's face for rho < 1/2. Solid in E off the ball's side is seen
+  // (the way there crosses the face outside the ball); solid above the ball, behind the face that
+  // lies in S, is not.
+  layout.res = glm::uvec3(1, 1, 2);
+  const auto slab = scene::parse_json_scene(
+      R"({"qtrace_scene": 1, "root": {"type": "translate", "v": [0, 0, 1.25], "children": [{"type": "box", "size": [10, 10, 1.5]}]}})",
+      "slab.json");
+  const auto v = verify(slab, 1.0, kAxis, 50000);
+  EXPECT_EQ(v.samples, 50000u);
+  EXPECT_GT(v.seen, 0u);
+  EXPECT_LT(v.seen, v.wrong_side);
+  // A sample seen through the face: the face point within rho < 1/2 of the axis is in S.
+  EXPECT_EQ(v.seen_unremovable, 0u);
+  EXPECT_GT(v.seen_extra_margin, 0.0);
 }
 
 }  // namespace
