@@ -217,9 +217,11 @@ int run_field(const FieldOptions& o) {
     print_verification(qf, points, *verification);
   }
 
-  io::StagedOutputs out;  // every file is written before any is renamed into place
   if (make_slice_dir) fs::create_directory(o.slices);
   try {
+    // Every file is written before any is renamed into place; inside the try, so that a failure
+    // removes the temporaries before the handler removes the slice folder it made.
+    io::StagedOutputs out;
     if (!o.exr.empty()) write_field_exr(out, o.exr, qf, points, o.scene);
     if (!o.slices.empty()) write_slices(out, o.slices, qf, points, summary);
     if (!o.stats.empty()) {
