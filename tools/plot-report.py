@@ -342,6 +342,7 @@ def plot_summary(plt, folder, rows, curves, names):
     fig, axes = plt.subplots(2, 1, figsize=(max(7, 1.2 * len(scenes) * max(1, len(keys)) / 3 + 3), 8))
     width = 0.8 / max(1, len(keys))
     for ax, (value, label, log) in zip(axes, panels):
+        drawn = []
         for i, key in enumerate(keys):
             xs, ys = [], []
             for j, s in enumerate(scenes):
@@ -352,8 +353,11 @@ def plot_summary(plt, folder, rows, curves, names):
                     ys.append(v)
             ax.bar(xs, ys, width=width, color=curves.style(key)["color"], label=curves.label(key),
                    hatch=HATCHES[curves.variant(key) % len(HATCHES)], edgecolor="white", linewidth=0.5)
+            drawn += ys
         if log:
             ax.set_yscale("log")
+            if drawn:  # bars on a log axis start at its bottom: put it well below the smallest
+                ax.set_ylim(bottom=min(drawn) / 3)
         elif base_method:
             ax.axhline(1.0, color="black", linewidth=0.8)
         ax.set_xticks(range(len(scenes)))
