@@ -1,0 +1,213 @@
+// `qtrace field` as a user runs it: the EXR holds exactly the field a render uses (built here again
+// through the render layer, read back from the GPU and decoded independently of render/field_inspect),
+// the slices and the statistics are written, and bad options give exit code 2, one clear message and
+// no output.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "gpu_fixture.hpp"
+#include "render/field_inspect.hpp"
+#include "render/quadric_field.hpp"
+#include "render/scene_shader.hpp"
+#include "run_cli.hpp"
+#include "scenegen/cpu_reference.hpp"
+#include "scenegen/scene.hpp"
+#include "tools/image_io.hpp"
+
+namespace qtrace {
+namespace {
+namespace fs = std::filesystem;
+using test::run_qtrace;
+
+const std::string kScenes = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes").string();
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string attribute(const io::FloatImage& img, const std::string& name) {
+  for (const auto& [n, v] : img.attributes)
+    if (n == name) return v;
+  ADD_FAILURE() << "no attribute " << name;
+  return "";
+}
+
+int channel(const io::FloatImage& img, const std::string& name) {
+  for (std::size_t i = 0; i < img.channels.size(); ++i)
+    if (img.channels[i] == name) return int(i);
+  ADD_FAILURE() << "no channel " << name;
+  return 0;
+}
+
+class FieldCli : public test::GpuTest {};
+
+TEST_F(FieldCli, ExrChannelsEqualTheFieldTheRendererUses) {
+  const auto dir = test::temp_dir("field-exr");
+  const std::string scene = kScenes + "/demo.json";
+  auto r = run_qtrace({"field", scene, "--field-res", "8", "--field-rays", "64", "-o", dir + "/f.exr", "--slices",
+                       dir + "/slices", "--stats", dir + "/s.json", "--verify", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "quadric field 8x")) << r.output;
+  EXPECT_TRUE(contains(r.output, "verify: 20 samples")) << r.output;
+  EXPECT_FALSE(contains(r.output, "\r")) << "a progress line reached a pipe";
+
+  // The same field as `qtrace render` builds it: the CLI's default prune options, settings.field.
+  const auto sc = scene::load_scene(scene);
+  render::PruneOptions prune;
+  prune.grid.resolution = render::kDefaultPruneResolution;
+  const auto shader = render::scene_shader(sc, prune);
+  render::RenderSettings settings;
+  settings.field.resolution = 8;
+  settings.field.rays = 64;
+  const auto field = render::make_field(ctx(), shader, settings);
+  const auto& l = field->layout();
+  const std::vector<float> texels = field->download();
+
+  const auto exr = io::read_float_image(dir + "/f.exr");
+  ASSERT_EQ(exr.width, int(l.res.x));
+  ASSERT_EQ(exr.height, int(l.res.y * l.res.z));
+  EXPECT_EQ(attribute(exr, "qtrace:res"),
+            std::to_string(l.res.x) + " " + std::to_string(l.res.y) + " " + std::to_string(l.res.z));
+  std::istringstream lo(attribute(exr, "qtrace:lo"));
+  glm::dvec3 exr_lo;
+  lo >> exr_lo.x >> exr_lo.y >> exr_lo.z;
+  EXPECT_EQ(exr_lo, l.lo);  // written with 17 digits: exact
+  EXPECT_EQ(std::stod(attribute(exr, "qtrace:cell")), l.cell);
+  EXPECT_EQ(attribute(exr, "qtrace:eval"), render::scene_eval_name(field->eval()));
+  EXPECT_EQ(attribute(exr, "qtrace:rays"), "64");
+
+  const int cd = channel(exr, "d"), ck = channel(exr, "k"), cv = channel(exr, "valid");
+  const int cn[3] = {channel(exr, "n.x"), channel(exr, "n.y"), channel(exr, "n.z")};
+  const std::size_t nc = exr.channels.size();
+  std::size_t valid = 0, invalid = 0;
+  for (std::uint32_t z = 0; z < l.res.z; ++z)
+    for (std::uint32_t y = 0; y < l.res.y; ++y)
+      for (std::uint32_t x = 0; x < l.res.x; ++x) {
+        // The texel as the renderer stores it: (d, (2 + k) n), decoded as field_decode does.
+        const float* t = &texels[((std::size_t(z) * l.res.y + y) * l.res.x + x) * 4];
+        const float len = std::sqrt(t[1] * t[1] + t[2] * t[2] + t[3] * t[3]);
+        const bool is_valid = len >= 0.5f;
+        // The documented layout: row z * res.y + y from the top, column x.
+        const float* px = &exr.data[((std::size_t(z) * l.res.y + y) * l.res.x + x) * nc];
+        SCOPED_TRACE(::testing::Message() << "grid point " << x << " " << y << " " << z);
+        EXPECT_EQ(px[cd], t[0]);
+        EXPECT_EQ(px[cv], is_valid ? 1.0f : 0.0f);
+        if (is_valid) {
+          ++valid;
+          EXPECT_NEAR(px[ck], std::clamp(len - 2.0f, -1.0f, 1.0f), 1e-6f);
+          for (int c = 0; c < 3; ++c) EXPECT_NEAR(px[cn[c]], t[1 + c] / len, 1e-6f);
+        } else {
+          ++invalid;  // documented: k = -1 (what field_decode returns), n = 0
+          EXPECT_EQ(px[ck], -1.0f);
+          for (int c = 0; c < 3; ++c) EXPECT_EQ(px[cn[c]], 0.0f);
+        }
+      }
+  EXPECT_GT(valid, 0u);
+
+  std::ifstream in(dir + "/s.json");
+  const auto stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["k"]["valid"].get<std::size_t>(), valid);
+  EXPECT_EQ(stats["k"]["invalid"].get<std::size_t>(), invalid);
+  EXPECT_EQ(stats["field"]["points"].get<std::size_t>(), l.points());
+  EXPECT_EQ(stats["field"]["rays_per_point"].get<int>(), 64);
+  const auto& v = stats["verify"];
+  EXPECT_EQ(v["points_checked"].get<std::size_t>(), valid);
+  EXPECT_LE(v["samples"].get<std::uint64_t>(), 20 * valid);
+  EXPECT_EQ(v["samples"].get<std::uint64_t>() == 20 * valid, v["points_short"].get<std::size_t>() == 0);
+  EXPECT_EQ(v["wrong_side"].get<std::uint64_t>(),
+            v["inside_solid"].get<std::uint64_t>() + v["outside_solid"].get<std::uint64_t>());
+  EXPECT_EQ(v["failing_points"].size(), v["points_failing"].get<std::size_t>());
+
+  for (const char* q : {"d", "k"})
+    for (const char* a : {"x", "y", "z"}) {
+      const auto png = dir + "/slices/" + q + "-" + a + ".png";
+      ASSERT_TRUE(fs::exists(png)) << png;
+      const auto img = io::read_float_image(png);
+      EXPECT_GE(img.width, 256) << png;  // an 8-point grid drawn legibly
+    }
+}
+
+// The CPU side test of `--verify` and the GPU build agree on what the decoded quadrics mean (axis,
+// unit, sides): the build's own rays, replayed on the CPU in double (the same Fibonacci directions,
+// sphere tracing with |sdf| to the build's hit tolerance), hit the surface only outside E(k). Without
+// the margin the quadrics are tight: the hits that set k fall in E(k + 2 margin).
+TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
+  const auto sc = scene::load_scene(kScenes + "/demo.json");
+  render::RenderSettings settings;
+  settings.field.resolution = 8;
+  settings.field.rays = 64;
+  const auto field = render::make_field(ctx(), render::scene_shader(sc), settings);
+  const auto points = render::decode_field(field->download());
+  const auto& l = field->layout();
+  const glm::dvec3 lo = l.lo, hi = l.lo + glm::dvec3(l.res) * l.cell;
+  const std::uint32_t rays = settings.field.rays;
+  const double margin = settings.field.k_margin;
+  std::size_t hits = 0, in_e = 0, in_e_without_margin = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    if (!p.valid) continue;
+    const glm::uvec3 gi(std::uint32_t(i % l.res.x), std::uint32_t(i / l.res.x % l.res.y),
+                        std::uint32_t(i / (std::size_t(l.res.x) * l.res.y)));
+    const glm::dvec3 pc = render::field_position(l, gi);
+    const double unit = render::field_unit(l, settings.field, p.d);
+    for (std::uint32_t ray = 0; ray < rays; ++ray) {
+      const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
+      const double phi = ray * 2.39996322972865332;
+      const glm::dvec3 v(rho * std::cos(phi), rho * std::sin(phi), z);
+      const glm::dvec3 t_far = glm::max((lo - pc) / v, (hi - pc) / v);
+      const double t_exit = std::min({t_far.x, t_far.y, t_far.z});
+      double t = 0;
+      bool hit = false;
+      for (std::uint32_t step = 0; step < settings.field.build_steps && !hit && t <= t_exit; ++step) {
+        const double r = std::abs(scene::sdf(sc, pc + t * v));
+        hit = r < settings.field.hit_tolerance * l.cell;
+        if (!hit) t += r;
+      }
+      if (!hit) continue;
+      ++hits;
+      const glm::dvec3 q = t * v / unit;
+      in_e += render::quadric_empty_side(p.k, glm::dvec3(p.n), q);
+      in_e_without_margin += render::quadric_empty_side(p.k + 2 * margin, glm::dvec3(p.n), q);
+    }
+  }
+  std::printf("  %zu hits: %zu in E(k), %zu in E(k + 2 margin)\n", hits, in_e, in_e_without_margin);
+  EXPECT_GT(hits, 1000u);
+  EXPECT_EQ(in_e, 0u);
+  EXPECT_GT(in_e_without_margin, 0u);
+}
+
+TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
+  const auto dir = test::temp_dir("field-bad");
+  const std::string scene = kScenes + "/spheres.json";
+  const std::string exr = dir + "/f.exr";
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> cases = {
+      {{"field", scene, "--field-res", "1", "-o", exr}, "--field-res"},
+      {{"field", scene, "--field-rays", "0", "-o", exr}, "--field-rays"},
+      {{"field", scene, "--field-unit", "inches", "-o", exr}, "--field-unit"},
+      {{"field", scene, "--field-margin", "-1", "-o", exr}, "--field-margin"},
+      {{"field", scene, "--verify", "-5", "-o", exr}, "--verify"},
+      {{"field", scene, "--prune", "maybe", "-o", exr}, "--prune"},
+      {{"field", scene, "-o", dir + "/f.png"}, ".exr"},
+      {{"field", scene, "-o", exr, "--stats", dir + "/s.txt"}, ".json"},
+      {{"field", scene, "-o", dir + "/no/such/folder/f.exr"}, "no/such/folder"},
+      {{"field", scene, "-o", exr, "--slices", dir + "/missing/parent/slices"}, "missing/parent"},
+      {{"field", dir + "/missing.json", "-o", exr}, "missing.json"},
+  };
+  for (const auto& c : cases) {
+    auto r = run_qtrace(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, c.message)) << "expected '" << c.message << "' in: " << r.output;
+  }
+  for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+}  // namespace
+}  // namespace qtrace
