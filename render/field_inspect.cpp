@@ -279,9 +279,16 @@ FieldVerification verify_field(const scene::Scene& scene, const FieldLayout& lay
   if (progress) {
     // The calling thread reports; the workers do the sampling.
     pool.emplace_back(work);
-    while (done.load() < todo.size() && !failed) {
-      progress(done.load(), todo.size());
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // The callback may throw to cancel: the workers are stopped and joined first.
+    try {
+      while (done.load() < todo.size() && !failed) {
+        progress(done.load(), todo.size());
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    } catch (...) {
+      next = todo.size();
+      for (auto& t : pool) t.join();
+      throw;
     }
   } else {
     work();

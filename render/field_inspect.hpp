@@ -117,7 +117,7 @@ struct FieldVerification {
 // the whole solid, and a tracer's quadric step can run across it) and evaluates scene::sdf at each.
 // Deterministic: each grid point has its own random stream, seeded from `seed` and its index, so
 // the thread count does not change the result. `progress(done, total)` is called on the calling
-// thread about every 100 ms.
+// thread about every 100 ms; it may throw to cancel (the workers are joined first).
 FieldVerification verify_field(const scene::Scene& scene, const FieldLayout& layout, const FieldSettings& settings,
                                const std::vector<FieldPoint>& points, const VerifySettings& verify,
                                const std::function<void(std::size_t, std::size_t)>& progress = {});

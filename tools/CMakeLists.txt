@@ -7,7 +7,7 @@ target_link_libraries(qtrace_io PUBLIC PkgConfig::OIIO PRIVATE qtrace_warnings)
 add_library(qtrace::io ALIAS qtrace_io)
 
 add_executable(qtrace
-  main.cpp commands.hpp cli_common.cpp cli_common.hpp
+  main.cpp commands.hpp cli_common.cpp cli_common.hpp interrupt.cpp interrupt.hpp
   cmd_devices.cpp cmd_smoke.cpp cmd_render.cpp cmd_emit_glsl.cpp cmd_view.cpp cmd_bench.cpp cmd_field.cpp
   progress.cpp progress.hpp)
 target_include_directories(qtrace PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

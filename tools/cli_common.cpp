@@ -1,7 +1,9 @@
 #include "cli_common.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <algorithm>
 #include <sstream>
 #include <vector>
@@ -162,12 +164,16 @@ std::string device_line(const engine::Context& ctx) {
 }  // namespace qtrace::cli
 
 #include "engine/error.hpp"
+#include "interrupt.hpp"
 #include "output_file.hpp"
+#include "progress.hpp"
+#include "render/quadric_field.hpp"
 #include "render/settings.hpp"
 #include "scenegen/scene.hpp"
 
 namespace qtrace::cli {
 int exit_code_for(const std::exception& e) {
+  if (dynamic_cast<const Interrupted*>(&e)) return kExitInterrupted;
   const bool bad_input = dynamic_cast<const UsageError*>(&e) || dynamic_cast<const scene::InputError*>(&e) ||
                          dynamic_cast<const io::OutputError*>(&e) || dynamic_cast<const render::SettingsError*>(&e) ||
                          dynamic_cast<const engine::NoDeviceError*>(&e) || dynamic_cast<const engine::NoDisplayError*>(&e) ||
@@ -185,4 +191,31 @@ int finish(const engine::Context& ctx, int code) {
   }
   return code;
 }
+void require_extension(const std::string& path, const char* ext, const char* option) {
+  if (!path.empty() && std::filesystem::path(path).extension() != ext)
+    throw UsageError(std::string(option) + ": '" + path + "' must end in " + ext);
+}
+
+render::FieldProgress field_progress(Progress& progress, std::string prefix) {
+  double first_done = 0;  // progress.elapsed_s() when the first layer was done
+  return [&progress, prefix = std::move(prefix), first_done](std::size_t done, std::size_t total) mutable {
+    check_interrupted();
+    const double now = progress.elapsed_s();
+    if (done == 1) first_done = now;
+    // The expected cost, once it can be measured (the second layer; the first includes warm-up
+    // effects), on stderr whether or not it is a terminal, when it is long.
+    if (done == 2 && total > 2) {
+      const double remaining = (now - first_done) * double(total - 2);
+      if (remaining > 10) {
+        progress.finish();
+        std::fprintf(stderr, "qtrace: %s: the quadric field build needs about %s more (%zu layers of grid points, "
+                     "measured on the first ones); Ctrl-C cancels, --field-rays and --field-res reduce it\n",
+                     prefix.c_str(), Progress::format_seconds(remaining).c_str(), total);
+      }
+    }
+    progress.update(prefix + " | quadric field: " + std::to_string(done) + "/" + std::to_string(total) + " layers | " +
+                    Progress::format_seconds(now));
+  };
+}
+
 }  // namespace qtrace::cli

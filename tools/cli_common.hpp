@@ -10,6 +10,7 @@
 
 #include "engine/context.hpp"
 #include "render/method.hpp"
+#include "render/quadric_field.hpp"
 #include "render/scene_shader.hpp"
 #include "render/settings.hpp"
 #include "scenegen/scene.hpp"
@@ -71,6 +72,14 @@ std::unique_ptr<engine::Context> make_context(const EngineOptions& opts);
 // --quiet (render, bench, field): no progress line on stderr (tools/progress.hpp; it is drawn only
 // on a terminal anyway).
 void add_quiet_option(CLI::App& cmd, bool& quiet);
+
+// Throws UsageError unless `path` is empty or ends in `ext` (".png", ".exr", ".json").
+void require_extension(const std::string& path, const char* ext, const char* option);
+
+class Progress;
+// The progress callback of a quadric field build: "PREFIX | quadric field: D/T layers | elapsed" on
+// the progress line, and a check for Ctrl-C (tools/interrupt.hpp) after every layer.
+render::FieldProgress field_progress(Progress& progress, std::string prefix);
 
 // "llvmpipe (LLVM 15.0.6, 256 bits) / llvmpipe: Mesa 22.3.6 (LLVM 15.0.6), Vulkan 1.3.230"
 std::string device_line(const engine::Context& ctx);

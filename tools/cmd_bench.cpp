@@ -14,7 +14,9 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "output_file.hpp"
+#include "progress.hpp"
 #include "render/renderer.hpp"
 #include "render/scene_shader.hpp"
 #include "render/stats.hpp"
@@ -31,6 +33,7 @@ struct BenchOptions {
   int repeat = 5;
   std::string csv, json, markdown, report;
   std::string start = "box";
+  bool quiet = false;
   render::FieldSettings field;
   PruneCli prune;
   EngineOptions engine;
@@ -102,6 +105,8 @@ int run_bench(const BenchOptions& o) {
   for (const auto& f : o.scenes) scenes.push_back(scene::load_scene(f));  // every input error before GPU work
 
   auto ctx = make_context(o.engine);
+  Progress progress(!o.quiet);
+  const std::size_t total = scenes.size() * prune_modes.size() * start_modes.size() * limits.size() * methods.size();
   std::vector<Row> rows;
   std::vector<std::shared_ptr<const render::SceneShader>> shaders;  // per scene, for the rows' prune data
   for (std::size_t si = 0; si < scenes.size(); ++si) {
@@ -118,8 +123,13 @@ int run_bench(const BenchOptions& o) {
     s.method = render::Method::reference;
     s.repeat = 1;
     // The ground truth starts at the box whatever the methods do: it finds the same surface.
+    const std::string name = fs::path(o.scenes[si]).stem().string();
+    check_interrupted();
+    progress.update(fmt::format("{} | ground truth | {}/{} rows | {}", name, rows.size(), total,
+                                Progress::format_seconds(progress.elapsed_s())));
     const auto truth = render::Renderer(*ctx, *shader, s).render();
     s.repeat = o.repeat;
+    progress.finish();
     std::fprintf(stderr, "%s: ground truth rendered (%.1f ms)\n", o.scenes[si].c_str(), truth.timing.median_ms);
     for (bool prune : prune_modes) {
       s.prune = prune;
@@ -131,7 +141,12 @@ int run_bench(const BenchOptions& o) {
           for (auto m : methods) {
             s.method = m;
             s.max_iterations = std::uint32_t(limit);
-            if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s);
+            check_interrupted();
+            const std::string where = fmt::format("{} | prune {} | start {} | {} | {} it", name, prune ? "on" : "off",
+                                                  from_camera ? "camera" : "box", render::method_name(m), limit);
+            progress.update(fmt::format("{} | {}/{} rows | {}", where, rows.size(), total,
+                                        Progress::format_seconds(progress.elapsed_s())));
+            if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s, field_progress(progress, where));
             auto result = render::Renderer(*ctx, *shader, s, render::uses_field(m) ? field : nullptr).render();
             Row row{si, prune, from_camera, m, limit, std::move(result), {}, {}};
             row.counts = render::count_rays(row.result.images, sc.primitive_count);
@@ -146,6 +161,7 @@ int run_bench(const BenchOptions& o) {
       }
     }
   }
+  progress.finish();
 
   // Output: one row per (scene, pruning, start, iteration limit, method).
   const auto& info = ctx->info();
@@ -261,6 +277,7 @@ void add_bench_command(CLI::App& app, Run& run) {
   cmd->add_option("--field-rays", o->field.rays, "quadric field: rays per grid point")->capture_default_str();
   add_start_option(*cmd, o->start, true);
   add_prune_options(*cmd, o->prune, true);
+  add_quiet_option(*cmd, o->quiet);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_bench(*o); }; });
 }

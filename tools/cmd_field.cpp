@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "image_io.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
 #include "render/field_inspect.hpp"
 #include "render/quadric_field.hpp"
@@ -164,10 +165,8 @@ int run_field(const FieldOptions& o) {
   field.distance_unit = render::parse_field_unit(o.field_unit);
   render::validate(field);
   if (o.verify < 0 || o.verify > 100000) throw UsageError("--verify: must be in 0..100000 samples per grid point");
-  if (!o.exr.empty() && fs::path(o.exr).extension() != ".exr")
-    throw UsageError("-o: '" + o.exr + "' must end in .exr");
-  if (!o.stats.empty() && fs::path(o.stats).extension() != ".json")
-    throw UsageError("--stats: '" + o.stats + "' must end in .json");
+  require_extension(o.exr, ".exr", "-o");
+  require_extension(o.stats, ".json", "--stats");
   for (const auto* path : {&o.exr, &o.stats})
     if (!path->empty()) io::check_output_path(*path);
   bool make_slice_dir = false;
@@ -196,7 +195,7 @@ int run_field(const FieldOptions& o) {
   Progress progress(!o.quiet);
   progress.update(fmt::format("{} | building the quadric field: {} points x {} rays ...", name, planned.points(),
                               field.rays));
-  const auto field_ptr = render::make_field(*ctx, shader, settings);
+  const auto field_ptr = render::make_field(*ctx, shader, settings, field_progress(progress, name));
   const double build_s = progress.elapsed_s();
   progress.finish();
   const render::QuadricField& qf = *field_ptr;
@@ -210,6 +209,7 @@ int run_field(const FieldOptions& o) {
     vs.samples = std::uint32_t(o.verify);
     const double start = progress.elapsed_s();
     verification = render::verify_field(sc, qf.layout(), qf.settings(), points, vs, [&](std::size_t done, std::size_t total) {
+      check_interrupted();
       progress.update(fmt::format("{} | verifying the quadrics | {}/{} points x {} samples | {}", name, done, total,
                                   o.verify, Progress::format_seconds(progress.elapsed_s() - start)));
     });

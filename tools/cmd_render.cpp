@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "image_io.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
 #include "render/renderer.hpp"
 #include "render/scene_shader.hpp"
@@ -42,11 +43,6 @@ std::string output_for(const std::string& path, render::Method m, bool several) 
   if (path.empty() || !several) return path;
   fs::path p(path);
   return (p.parent_path() / (p.stem().string() + "-" + std::string(render::method_name(m)) + p.extension().string())).string();
-}
-
-void require_extension(const std::string& path, const char* ext, const char* option) {
-  if (!path.empty() && fs::path(path).extension() != ext)
-    throw UsageError(std::string(option) + ": '" + path + "' must end in " + ext);
 }
 
 void write_outputs(const RenderOptions& o, render::Method m, bool several, const render::RenderResult& r,
@@ -151,6 +147,7 @@ int run_render(const RenderOptions& o) {
   std::shared_ptr<const render::QuadricField> field;  // built once, shared by the quadric methods
   Progress progress(!o.quiet);
   for (auto m : order) {
+    check_interrupted();
     const bool build_field = render::uses_field(m) && !field;
     progress.update(fmt::format("{} | {} | {} it | {}/{} methods | {}{}", fs::path(o.scene).stem().string(),
                                 render::method_name(m), o.iterations, rows.size(), order.size(),
@@ -160,7 +157,10 @@ int run_render(const RenderOptions& o) {
                                                           o.field.rays)
                                             : ""));
     settings.method = m;
-    if (build_field) field = render::make_field(*ctx, shader, settings);
+    if (build_field)
+      field = render::make_field(*ctx, shader, settings,
+                                 field_progress(progress, fs::path(o.scene).stem().string() + " | " +
+                                                              std::string(render::method_name(m))));
     render::Renderer renderer(*ctx, shader, settings, render::uses_field(m) ? field : nullptr);
     Row row{m, renderer.render(), {}, {}};
     progress.finish();  // before this method's lines on stdout

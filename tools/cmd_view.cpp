@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "interrupt.hpp"
 #include "commands.hpp"
 #include "engine/window.hpp"
 #include "image_io.hpp"
@@ -89,7 +90,8 @@ int run_view(const ViewOptions& o) {
   bool dragging = false;
   double last_x = 0, last_y = 0;
   auto last = std::chrono::steady_clock::now();
-  while (!window.should_close() && (o.frames <= 0 || frame < o.frames)) {
+  // Ctrl-C in the terminal closes the window like its close button.
+  while (!window.should_close() && !interrupt_requested() && (o.frames <= 0 || frame < o.frames)) {
     const engine::WindowInput in = window.poll();
     if (in.left_button && dragging) {
       orbit.yaw -= (in.cursor_x - last_x) * 0.01;

@@ -7,10 +7,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "engine/error.hpp"
+#include "interrupt.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
   using namespace qtrace;
+  cli::install_interrupt_handler();
   CLI::App app("qtrace " QTRACE_VERSION " - Vulkan compute renderer for SDF CSG scenes, reference implementation of quadric tracing");
   app.set_version_flag("--version", "qtrace " QTRACE_VERSION);
   app.require_subcommand(1);

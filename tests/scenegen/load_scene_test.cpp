@@ -83,7 +83,7 @@ TEST(scenegenLoad, ScadWithoutOpenscad) {
 }
 
 TEST(scenegenLoad, ScadThroughOpenscad) {
-  if (!openscad_installed()) GTEST_SKIP() << "openscad is not installed";
+  ASSERT_TRUE(openscad_installed()) << "openscad is not installed (tools/install-deps.sh installs it)";
   const auto dir = source_dir() / "scenes/openscad";
   for (const char* name : {"primitives", "rounded"}) {
     const scene::Scene from_scad = scene::load_scene(dir / (std::string(name) + ".scad"));

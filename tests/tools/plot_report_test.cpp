@@ -1,7 +1,7 @@
 // tools/plot-report.py on a synthetic results.json (two scenes, two methods, three iteration limits,
 // in the bench's row format): it writes every plot as SVG and PNG and a report.md that links them,
 // the same bytes on a second run, and it fails with a clear message on a missing or malformed file.
-// Skipped where /usr/bin/python3 cannot import matplotlib.
+// matplotlib is a test dependency (tools/install-deps.sh): without it these tests fail, they are not skipped.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -93,7 +93,7 @@ void write_results(const std::string& dir, bool new_keys) {
 }
 
 TEST(PlotReport, WritesEveryPlotAndAReportThatLinksThem) {
-  if (!have_matplotlib()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 cannot import matplotlib (tools/install-deps.sh installs python3-matplotlib)";
   for (const bool new_keys : {true, false}) {
     SCOPED_TRACE(new_keys ? "with the newer keys" : "an older results.json");
     const auto dir = test::temp_dir(new_keys ? "plot-new" : "plot-old");
@@ -124,7 +124,7 @@ TEST(PlotReport, WritesEveryPlotAndAReportThatLinksThem) {
 }
 
 TEST(PlotReport, MissingOrMalformedResultsAreAClearFailure) {
-  if (!have_matplotlib()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  ASSERT_TRUE(have_matplotlib()) << "/usr/bin/python3 cannot import matplotlib (tools/install-deps.sh installs python3-matplotlib)";
   const auto dir = test::temp_dir("plot-bad");
   auto r = run_script(dir);
   EXPECT_NE(r.exit_code, 0);

@@ -23,7 +23,7 @@ std::string read_file(const std::string& path) {
 const std::string kScene = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "demo.json").string();
 
 TEST(View, ScreenshotUnderXvfbEqualsTheRenderedImage) {
-  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  ASSERT_EQ(std::system("command -v xvfb-run >/dev/null 2>&1"), 0) << "xvfb-run is not installed (tools/install-deps.sh installs xvfb)";
   const auto dir = test::temp_dir("view");
   auto v = run_qtrace({"view", kScene, "--method", "enhanced", "--size", "96x72", "--frames", "3", "--screenshot",
                        dir + "/view.png"},
