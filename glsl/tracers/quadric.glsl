@@ -16,6 +16,15 @@
 // is an iteration with no SDF evaluation (one field read). Outside the grid's box the step is the
 // distance to the box, which holds the whole solid.
 // Both configurations share the iteration budget and the conventions of common.glsl.
+//
+// Start point (common.glsl: a ray that starts inside the solid hits at t_min): phase 1 would otherwise
+// march through the solid, since a grid point inside it has a quadric whose empty side is the solid's
+// interior. So before its first step phase 1 asks whether the start point is a hit. The field's bound
+// answers "no" for free where it can: the stored-distance step d_c - |p - p_c| (or the distance to the
+// grid's box) is a lower bound of the SDF, so once it reaches eps(t_min) the start is no hit. Otherwise
+// configuration (i) evaluates the exact SDF there (one counted evaluation) and configuration (ii) the
+// interpolated field (its own surface; no SDF evaluation): a value under eps(t_min) is a HIT at t_min
+// with 0 iterations. A ray whose phase 1 takes no step needs no test: its phase 2 starts at t_min.
 #ifndef QT_TRACERS_QUADRIC_GLSL
 #define QT_TRACERS_QUADRIC_GLSL
 
@@ -25,28 +34,42 @@
 struct QuadricPhase {
     float t;
     uint iterations;
-    bool missed;  // left [t_min, t_max] during phase 1
+    uint evaluations;  // SDF evaluations of the start test (configuration (i) only)
+    bool missed;       // left [t_min, t_max] during phase 1
+    bool inside;       // the start point is a hit (see the start test above)
 };
 
-QuadricPhase quadric_phase(Ray ray, TraceParams params) {
+// exact: configuration (i), which may evaluate the exact SDF; else (ii), which reads only the field.
+QuadricPhase quadric_phase(Ray ray, TraceParams params, bool exact) {
     QuadricPhase ph;
     ph.t = params.t_min;
     ph.iterations = 0u;
+    ph.evaluations = 0u;
     ph.missed = false;
+    ph.inside = false;
     float h = field_params.lo.w;
     while (ph.iterations < params.max_iterations) {
         vec3 p = ray.o + ph.t * ray.d;
         float outside = field_box_distance(p);
         float step = outside;
+        float lower = outside;  // a lower bound of the SDF at p
         if (outside <= 0.0) {
             FieldSample s = field_nearest(p);
             step = s.d - distance(p, s.pivot);
+            lower = step;
             if (s.valid) {
                 float unit = field_quadric_unit(s.d);
                 step = max(step, unit * quadric_step(s.k, s.n, (p - s.pivot) / unit, ray.d));
             }
         }
         if (!(step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)))) break;
+        if (ph.iterations == 0u && !(lower >= qt_tolerance(params, ph.t))) {
+            float r0 = exact ? qt_sample(ray, ph.t, ph.evaluations) : field_distance(p);
+            if (r0 < qt_tolerance(params, ph.t)) {
+                ph.inside = true;
+                break;
+            }
+        }
         if (step > params.t_max - ph.t) {
             ph.missed = true;
             break;
@@ -58,13 +81,15 @@ QuadricPhase quadric_phase(Ray ray, TraceParams params) {
 }
 
 TraceResult trace_quadric(Ray ray, TraceParams params) {
-    QuadricPhase ph = quadric_phase(ray, params);
-    if (ph.missed) return qt_result(ph.t, ph.iterations, 0u, QT_STATUS_MISS);
+    QuadricPhase ph = quadric_phase(ray, params, true);
+    if (ph.inside) return qt_result(ph.t, 0u, ph.evaluations, QT_STATUS_HIT);
+    if (ph.missed) return qt_result(ph.t, ph.iterations, ph.evaluations, QT_STATUS_MISS);
     TraceParams rest = params;
     rest.t_min = ph.t;
     rest.max_iterations = params.max_iterations - ph.iterations;
     TraceResult r = trace_enhanced(ray, rest);
     r.iterations += ph.iterations;
+    r.evaluations += ph.evaluations;
     return r;
 }
 
@@ -72,7 +97,8 @@ TraceResult trace_quadric(Ray ray, TraceParams params) {
 // interpolated surface"). No SDF evaluation at all; the surface is the field's, so detail finer
 // than a cell is lost, as the paper notes.
 TraceResult trace_quadric_field(Ray ray, TraceParams params) {
-    QuadricPhase ph = quadric_phase(ray, params);
+    QuadricPhase ph = quadric_phase(ray, params, false);
+    if (ph.inside) return qt_result(ph.t, 0u, 0u, QT_STATUS_HIT);
     if (ph.missed) return qt_result(ph.t, ph.iterations, 0u, QT_STATUS_MISS);
     float t = ph.t;
     for (uint i = ph.iterations;; ++i) {

@@ -3,13 +3,14 @@
 // tolerances are relative (cone, and 1e-6 of the scene size), so behaviour must not depend on the
 // scale; far offsets cost float32 precision (ULP(1e4) = 1e-3), which the report shows. Quadric
 // tracing runs with both length units of the quadrics: world units (the paper; scale-dependent) and
-// the stored distance (scale-free).
+// the stored distance (scale-free). A camera inside the solid: one start rule for every method.
 #include <array>
 
 #include <gtest/gtest.h>
 
 #include "analytic.hpp"
 #include "gpu_fixture.hpp"
+#include "render/method.hpp"
 #include "render_util.hpp"
 
 namespace qtrace {
@@ -89,6 +90,43 @@ TEST_F(Extremes, ScaleAndOffsetDoNotBreakTheTracers) {
   // With the stored distance as the quadrics' unit the field is scale-free: the same picture at
   // every scale (up to float32 rounding far from the origin).
   for (double pct : distance_unit_pct) EXPECT_NEAR(pct, distance_unit_pct[1], 0.1);
+}
+
+// docs/tracers.md, "Termination": a ray whose start point is inside the solid hits at t_min with depth
+// t_min. The eye is inside a sphere of radius 10 (so inside the box, and t_min = 0 for both --start
+// modes), once near its centre and once 3.6 from its wall; every method, configuration (ii) included
+// (the interpolated field is negative there too), must report HIT at depth 0 with no step in every
+// pixel. The quadric tracers once marched phase 1 through the solid and stopped at depths 1.4 to 6.6.
+TEST_F(Extremes, ACameraInsideTheSolidHitsAtTheStartForEveryMethod) {
+  constexpr std::uint32_t W = 32, H = 24;
+  const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene": 1, "root": {"type": "sphere", "r": 10}})", "in.json");
+  const scene::Camera cameras[] = {{{0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 60}, {{5, 3, 3}, {0, 0, 0}, {0, 1, 0}, 60}};
+  for (const auto& cam : cameras) {
+    for (const bool from_camera : {false, true}) {
+      for (const auto& info : render::methods()) {
+        SCOPED_TRACE(std::string(info.name) + (from_camera ? " --start camera" : " --start box") + " eye " +
+                     std::to_string(cam.eye.x));
+        render::RenderSettings rs;
+        rs.method = info.method;
+        rs.width = W;
+        rs.height = H;
+        rs.max_iterations = 64;
+        rs.camera = cam;
+        rs.shade = false;
+        rs.from_camera = from_camera;
+        rs.field.rays = 400;
+        auto r = render::Renderer(ctx(), render::scene_shader(sc), rs).render();
+        int wrong = 0;
+        for (std::size_t i = 0; i < W * H; ++i) {
+          const render::AovPixel px = r.images.aov_at(i);
+          wrong += !(px.status == render::kStatusHit && px.depth == 0.0f && px.iterations == 0);
+          if (wrong == 1 && !(px.status == render::kStatusHit && px.depth == 0.0f))
+            ADD_FAILURE() << "pixel " << i << ": status " << px.status << ", depth " << px.depth;
+        }
+        EXPECT_EQ(wrong, 0);
+      }
+    }
+  }
 }
 
 }  // namespace
