@@ -215,8 +215,12 @@ struct Renderer::Impl {
 };
 
 Renderer::Renderer(const engine::Context& ctx, const SceneShader& scene, const RenderSettings& settings,
-                   std::shared_ptr<const QuadricField> field)
-    : impl_(std::make_unique<Impl>(ctx, scene, settings, std::move(field))) {}
+                   std::shared_ptr<const QuadricField> field) {
+  // The shared checks, here as well as in the front ends: bench and the tests construct renderers
+  // from settings they did not validate (a scene's fov_y reaches the pixel-slope check this way).
+  validate(settings);
+  impl_ = std::make_unique<Impl>(ctx, scene, settings, std::move(field));
+}
 Renderer::~Renderer() = default;
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
 RenderResult Renderer::render() { return impl_->render(); }

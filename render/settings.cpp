@@ -1,5 +1,10 @@
 #include "settings.hpp"
 
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
 #include "render/camera.hpp"
 
 namespace qtrace::render {
@@ -28,6 +33,8 @@ void validate_repeat(std::int64_t repeat) {
   if (repeat < 1 || repeat > 1000) throw SettingsError("--repeat: must be in 1..1000");
 }
 
+double max_fov_deg(std::uint32_t height) { return 2.0 * std::atan(kMaxPixelSlope * height) * 180.0 / std::numbers::pi; }
+
 void validate(const RenderSettings& s) {
   if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
     throw SettingsError("--size: width and height must be in 1..16384");
@@ -38,6 +45,15 @@ void validate(const RenderSettings& s) {
     camera_basis(s.camera);
   } catch (const std::invalid_argument& e) {
     throw SettingsError(e.what());
+  }
+  const double slope = camera_basis(s.camera).tan_half_fov / s.height;
+  if (!(slope <= kMaxPixelSlope)) {
+    throw SettingsError(fmt::format(
+        "--fov: a field of view of {:g} degrees is too wide for an image {} pixels high: each pixel's cone "
+        "tolerance would grow by {:.3g} per unit of distance (tan(fov/2) / height; at most {:g}, beyond which "
+        "the tolerance reaches back towards the eye and every ray counts as a hit); at most {:.1f} degrees at "
+        "this height (the --fov option or the scene's fov_y)",
+        s.camera.fov_y_deg, s.height, slope, kMaxPixelSlope, std::floor(max_fov_deg(s.height) * 10) / 10));
   }
   if (uses_field(s.method)) validate(s.field);
 }

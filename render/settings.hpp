@@ -54,10 +54,21 @@ struct RenderSettings {
   std::vector<std::pair<std::string, std::string>> test_defines;
 };
 
+// The widest pixel cone a render accepts: tan(fov_y / 2) / height, the slope of the cone tolerance
+// eps(t) = t * slope (docs/tracers.md, "Tolerance"), at most 0.5, so that the tolerance ball at
+// distance t never reaches more than halfway back to the eye. At slope 1 it reaches the eye, and
+// every ray that approaches any surface after its first step counts as a hit (measured: 177.6
+// degrees at 64 x 48 hits in every pixel, the reference in none). At 48 rows this allows fov_y up to
+// 175.2 degrees, at 480 rows 179.5; the default 45 degrees passes at every height.
+inline constexpr double kMaxPixelSlope = 0.5;
+
+// The largest vertical field of view (degrees) that keeps the pixel slope within kMaxPixelSlope.
+double max_fov_deg(std::uint32_t height);
+
 // Throw SettingsError for a value outside its documented range.
 void validate(const FieldSettings& field);
 void validate_iterations(std::int64_t iterations);  // 1..1000000
 void validate_repeat(std::int64_t repeat);          // 1..1000
-void validate(const RenderSettings& settings);      // all of the above, tile, size and camera
+void validate(const RenderSettings& settings);      // all of the above, tile, size, camera and pixel slope
 
 }  // namespace qtrace::render

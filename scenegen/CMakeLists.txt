@@ -7,6 +7,7 @@ add_library(qtrace_scenegen STATIC
   json_reader.cpp json_reader.hpp
   scene_json.cpp
   scene_csg.cpp
+  precision.cpp
   number_format.cpp number_format.hpp
   glsl_emitter.cpp glsl_emitter.hpp
   cpu_reference.cpp cpu_reference.hpp

@@ -127,6 +127,12 @@ namespace {
   throw_input_error(SourceLoc{file, 0, 0}, message);
 }
 
+// Every command loads its scenes here, so a warning printed here reaches the user whatever the
+// command; the messages were escaped by format_error.
+void print_warnings(const Scene& scene) {
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "qtrace: %s\n", w.c_str());
+}
+
 std::string read_text_file(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
@@ -255,6 +261,7 @@ Scene load_scad(const std::filesystem::path& file) {
   const std::string text = read_text_file(out);
   Scene scene = parse_csg_scene(text, name + " (openscad .csg output)");
   scene.source_file = name;
+  print_warnings(scene);
   return scene;
 }
 
@@ -271,6 +278,7 @@ Scene load_scene(const std::filesystem::path& file) {
   const std::string text = read_text_file(file);
   Scene scene = ext == ".json" ? parse_json_scene(text, name) : parse_csg_scene(text, name);
   scene.source_file = name;
+  print_warnings(scene);
   return scene;
 }
 

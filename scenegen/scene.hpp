@@ -44,6 +44,14 @@ inline constexpr int kMaxArrayElements = 2 * kMaxPrimitives;
 inline constexpr double kMinComposedScale = 1e-6;
 inline constexpr double kMaxComposedScale = 1e6;
 inline constexpr double kMaxComposedStretch = 1e6;
+// float32 precision where the scene is (scenegen/precision.cpp): a bounded primitive's smallest
+// dimension in the scene's frame, in float32 steps (the spacing of float32 numbers at the largest
+// coordinate of its box), must be at least kMinFeatureSteps, else the file is rejected at the
+// primitive: the shape cannot be represented there. Below kWarnFeatureSteps, with the camera's eye
+// counted as well, the scene gets one warning: at 1024 steps a feature 256 pixels wide has a
+// half-pixel tolerance of 2 float32 steps, and renders lose precision (docs/scene-format.md).
+inline constexpr double kMinFeatureSteps = 16;
+inline constexpr double kWarnFeatureSteps = 1024;
 // JSON nesting (arrays and objects) allowed by the reader: a node costs two levels (the object
 // and its "children" array), plus a few for the top level.
 inline constexpr int kMaxJsonNesting = 2 * kMaxDepth + 8;
@@ -170,16 +178,24 @@ struct Scene {
   int operator_count = 0;           // operators and transforms
   int max_depth = 0;
   glm::dvec3 world_up{0.0, 1.0, 0.0};  // the file format's up: +y for JSON, +z for OpenSCAD
+  // Problems that do not stop the render, each one line "file:line:col: warning: ... (at /path)"
+  // (at most one today: float32 precision, kWarnFeatureSteps). load_scene prints them to stderr.
+  std::vector<std::string> warnings;
 
   const Node& root() const { return nodes.front(); }
 };
 
 glm::dvec3 default_color();         // (0.75, 0.75, 0.75)
 
+// The distance between adjacent float32 numbers at |x| = magnitude: 2^(e-24) for magnitude in
+// [2^(e-1), 2^e), e.g. 64 at 1e9 and 2^-23 at 1.
+double float32_spacing(double magnitude);
+
 // ---- Reading ---------------------------------------------------------------------------------------
 // By extension: .json, .csg, or .scad (converted by running `openscad -o tmp.csg file.scad` when
 // openscad is on PATH; otherwise an InputError says so). An unreadable file is an InputError
-// naming the file and the reason.
+// naming the file and the reason. The scene's warnings are printed to stderr, one line each
+// prefixed "qtrace: ", so that every command shows them; the parse_* functions only collect them.
 Scene load_scene(const std::filesystem::path& file);
 Scene parse_json_scene(std::string_view text, const std::string& file_name);
 Scene parse_csg_scene(std::string_view text, const std::string& file_name);

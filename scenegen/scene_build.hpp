@@ -33,6 +33,11 @@ class NodeCounter {
 // InputError when the tree is too deep or the root solid is unbounded.
 void finalize(DraftNode&& root, Scene& scene);
 
+// The float32 precision check (scene.hpp, kMinFeatureSteps): throws InputError at the primitive that
+// cannot be represented, or adds one warning to scene.warnings. Needs the finished tree and the
+// camera (the file's, or the default one), so readers call it last.
+void check_precision(Scene& scene);
+
 // ---- Transforms (host side, double precision) ----------------------------------------------------
 // Each returns the PointTransform of a node whose forward map is p_parent = A * p_child + t.
 PointTransform make_translate(const glm::dvec3& v);

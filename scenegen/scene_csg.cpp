@@ -392,6 +392,7 @@ class Converter {
     scene.source_file = file_;
     detail::finalize(std::move(root), scene);
     scene.world_up = glm::dvec3(0.0, 0.0, 1.0);
+    detail::check_precision(scene);
     return scene;
   }
 

@@ -77,6 +77,7 @@ class Reader {
     DraftNode tree = node(*root, "/root", 1);
     detail::finalize(std::move(tree), scene);
     scene.world_up = glm::dvec3(0.0, 1.0, 0.0);
+    detail::check_precision(scene);
     return scene;
   }
 

@@ -3,15 +3,22 @@
 // tolerances are relative (cone, and 1e-6 of the scene size), so behaviour must not depend on the
 // scale; far offsets cost float32 precision (ULP(1e4) = 1e-3), which the report shows. Quadric
 // tracing runs with both length units of the quadrics: world units (the paper; scale-dependent) and
-// the stored distance (scale-free). A camera inside the solid: one start rule for every method.
+// the stored distance (scale-free). Beyond what can render: a camera inside the solid (one start rule
+// for every method), fields of view too wide for the pixel cone, and scenes too far from the origin
+// for float32 (rejected or warned about by every command).
 #include <array>
+#include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "analytic.hpp"
 #include "gpu_fixture.hpp"
 #include "render/method.hpp"
+#include "render/settings.hpp"
 #include "render_util.hpp"
+#include "run_cli.hpp"
 
 namespace qtrace {
 namespace {
@@ -127,6 +134,103 @@ TEST_F(Extremes, ACameraInsideTheSolidHitsAtTheStartForEveryMethod) {
       }
     }
   }
+}
+
+// `qtrace render` at the edges of what a scene and a camera can be (docs/scene-format.md, "Numbers and
+// limits"; docs/tracers.md, "Tolerance").
+namespace fs = std::filesystem;
+using test::run_qtrace;
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string write_file(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A pixel cone wider than kMaxPixelSlope made five methods hit in every pixel at 179.9 degrees (the
+// reference in none). Every method now refuses it the same way, from the option and from a scene
+// file's fov_y, in render and in bench; at the widest accepted fov every method renders, and no
+// exact-SDF method hits beyond its cone band.
+TEST(ExtremesCli, AFieldOfViewTooWideForThePixelConeIsRejectedByEveryMethod) {
+  const auto dir = test::temp_dir("extremes-fov");
+  const std::string scene = write_file(dir, "s.json", R"({"qtrace_scene": 1, "camera": {"eye": [0, 1, 6], "target": [0, 0, 0]},
+ "root": {"type": "union", "children": [{"type": "sphere", "r": 1},
+  {"type": "translate", "v": [2.5, 0, 0], "children": [{"type": "box", "size": [1, 1, 1]}]}]}})");
+  ASSERT_NEAR(render::max_fov_deg(48), 175.228, 0.001);  // 2 atan(0.5 * 48)
+  for (const auto& info : render::methods()) {
+    SCOPED_TRACE(info.name);
+    auto r = run_qtrace({"render", scene, "--method", std::string(info.name), "--size", "64x48", "--fov", "179.9", "-o",
+                         dir + "/x.png"});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, "--fov: a field of view of 179.9 degrees is too wide for an image 48 pixels high")) << r.output;
+    EXPECT_TRUE(contains(r.output, "at most 175.2 degrees")) << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/x.png"));
+  }
+  // Just above the limit, and from the scene file (render and bench).
+  auto above = run_qtrace({"render", scene, "--size", "64x48", "--fov", "175.3", "-o", dir + "/x.png"});
+  EXPECT_EQ(above.exit_code, 2) << above.output;
+  const std::string wide = write_file(dir, "wide.json", R"({"qtrace_scene": 1, "camera": {"eye": [0, 1, 6], "target": [0, 0, 0], "fov_y": 179.9},
+ "root": {"type": "sphere", "r": 1}})");
+  for (const std::string command : {"render", "bench"}) {
+    auto r = run_qtrace({command, wide, "--size", "64x48", "--repeat", "1", "--iterations", "8"});
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
+    EXPECT_TRUE(contains(r.output, "is too wide for an image 48 pixels high")) << command << ": " << r.output;
+  }
+  // The widest accepted field of view renders with every method.
+  auto r = run_qtrace({"render", scene, "--method", "all", "--size", "64x48", "--fov", "175.2", "--repeat", "1",
+                       "--field-res", "8", "--field-rays", "64", "--stats", dir + "/st.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const auto& info : render::methods()) {
+    SCOPED_TRACE(info.name);
+    std::ifstream in(dir + "/st-" + std::string(info.name) + ".json");
+    const auto stats = nlohmann::json::parse(in);
+    EXPECT_LT(stats["rays"]["hits"].get<int>(), 64 * 48 / 10);  // the scene covers a few pixels at 175 degrees
+    if (info.method != render::Method::reference && info.method != render::Method::quadric_field) {
+      EXPECT_EQ(stats["vs_reference"]["false_hits_beyond"].get<int>(), 0);
+    }
+  }
+}
+
+// float32 at the scene's position (scenegen/precision.cpp): a unit sphere at x = 1e9 (float32 numbers
+// 64 apart) once rendered blank without a word; at 1e7 (1 apart) it cannot be represented either. Both
+// are exit code 2 at the sphere's position, for every command. At 1e5 (2 sphere diameters = 256 steps)
+// precision is degraded: one warning, and the render still works.
+TEST(ExtremesCli, AScenePastFloat32PrecisionIsRejectedOrWarnedAbout) {
+  const auto dir = test::temp_dir("extremes-far");
+  auto far_sphere = [&](const std::string& x) {
+    return write_file(dir, "far" + x + ".json", "{\"qtrace_scene\": 1,\n \"root\": {\"type\": \"translate\", \"v\": [" + x +
+                                                    ", 0, 0], \"children\": [\n  {\"type\": \"sphere\", \"r\": 1}]}}\n");
+  };
+  for (const std::string x : {"1e9", "1e7"}) {
+    const std::string scene = far_sphere(x);
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"render", scene, "--size", "32x24", "-o", dir + "/x.png"}, {"emit-glsl", scene},
+          {"bench", scene, "--size", "32x24", "--repeat", "1", "--iterations", "8"}}) {
+      SCOPED_TRACE(args[0] + " " + x);
+      auto r = run_qtrace(args);
+      EXPECT_EQ(r.exit_code, 2) << r.output;
+      EXPECT_TRUE(contains(r.output, scene + ":3:3: this sphere is 2 across")) << r.output;
+      EXPECT_TRUE(contains(r.output, "at least 16 are needed to represent it")) << r.output;
+      EXPECT_TRUE(contains(r.output, "(at /root/children/0)")) << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir + "/x.png"));
+  }
+  const std::string degraded = far_sphere("1e5");
+  auto r = run_qtrace({"render", degraded, "--size", "32x24", "--repeat", "1", "-o", dir + "/ok.png", "--stats", dir + "/st.json"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir + "/ok.png"));
+  EXPECT_TRUE(contains(r.output, "qtrace: " + degraded + ":3:3: warning: this sphere is 2 across")) << r.output;
+  EXPECT_TRUE(contains(r.output, "it spans 256 float32 steps (fewer than 1024)")) << r.output;
+  std::ifstream in(dir + "/st.json");
+  EXPECT_GT(nlohmann::json::parse(in)["rays"]["hits"].get<int>(), 32 * 24 / 10);  // it rendered the sphere
+  std::size_t warnings = 0;
+  for (std::size_t at = r.output.find("warning:"); at != std::string::npos; at = r.output.find("warning:", at + 1)) ++warnings;
+  EXPECT_EQ(warnings, 1u) << r.output;
+  // Near the origin: no warning.
+  auto near = run_qtrace({"emit-glsl", far_sphere("1e3")});
+  EXPECT_EQ(near.exit_code, 0);
+  EXPECT_FALSE(contains(near.output, "warning")) << near.output;
 }
 
 }  // namespace

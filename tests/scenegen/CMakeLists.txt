@@ -11,6 +11,7 @@ qtrace_add_test(scenegen_tests
   glsl_compile_test.cpp
   node_kinds_test.cpp
   prune_test.cpp
-  hostile_input_test.cpp)
+  hostile_input_test.cpp
+  precision_test.cpp)
 target_link_libraries(scenegen_tests PRIVATE qtrace::scenegen)
 target_compile_definitions(scenegen_tests PRIVATE QTRACE_SCENEGEN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -122,9 +122,10 @@ TEST(scenegenGlsl, NoSceneStringsReachTheShader) {
 }
 
 TEST(scenegenGlsl, NumbersRoundTrip) {
+  // The sphere is big enough for float32 at z = 1.2e8 (kMinFeatureSteps): numbers are 8 apart there.
   const scene::Scene s = scene::parse_json_scene(
       scene_text(R"({"type": "translate", "v": [0.30000000000000004, -1e-7, 123456789.125], "children": [
-          {"type": "sphere", "r": 1}]})"),
+          {"type": "sphere", "r": 1e4}]})"),
       "t.json");
   const std::string glsl = scene::emit_glsl(s);
   EXPECT_NE(glsl.find("rvec3(R(0.30000000000000004lf), -R(1e-07lf), R(123456789.125lf))"), std::string::npos);

@@ -209,7 +209,13 @@ TEST(scenegenHostile, MinorMessages) {
   EXPECT_TRUE(error_is(csg_error("sphere(r = 1" + zeros + ");"), "t.csg:1:12:", {"is too large (it would be infinite)"}));
   EXPECT_TRUE(error_is(csg_error("sphere(r = 1e-400);"), "t.csg:1:12:", {"number \"1e-400\" is too small"}));
   EXPECT_TRUE(error_is(csg_error("sphere(r = 4e-320);"), "t.csg:1:12:", {"too small"}));
-  EXPECT_EQ(parse_csg_scene("sphere(r = 0.5e-300);", "t.csg").root().r, 0.5e-300);  // small but normal: as written
+  // Small but normal: read as written.
+  EXPECT_EQ(parse_csg_scene("multmatrix([[1,0,0,0.5e-300],[0,1,0,0],[0,0,1,0],[0,0,0,1]]) { sphere(r = 1); }", "t.csg")
+                .root()
+                .xf.forward_offset.x,
+            0.5e-300);
+  // As a size it is read too, and then rejected: float32 holds it as 0 (scenegen/precision.cpp).
+  EXPECT_TRUE(error_is(csg_error("sphere(r = 0.5e-300);"), "t.csg:1:1:", {"this sphere is 1e-300 across", "at least 16 are needed"}));
   // Escapes and control characters in JSON strings.
   EXPECT_TRUE(error_is(json_error("{\"a\": \"\\q\"}"), "t.json:1:9:",
                        {"invalid escape \"\\q\" in a string (the escapes are \\\" \\\\ \\/ \\b \\f \\n \\r \\t and \\uXXXX)"}));
