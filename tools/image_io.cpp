@@ -26,6 +26,9 @@ OIIO::ImageSpec exr_spec(int width, int height, const std::vector<std::string>& 
     if (channels[i] == "Z") spec.z_channel = static_cast<int>(i);
   }
   spec.attribute("compression", "zip");
+  // OpenImageIO stamps EXR files with the current time (capDate) unless DateTime is set; an empty
+  // one keeps equal images equal files (tests/render/determinism_test.cpp compares their bytes).
+  spec.attribute("DateTime", "");
   return spec;
 }
 }  // namespace
