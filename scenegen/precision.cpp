@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
@@ -67,11 +69,18 @@ std::string describe(const Node& n, const Worst& w) {
 
 }  // namespace
 
-void check_precision(Scene& scene) {
-  const glm::dvec3 eye = camera_or_default(scene).eye;
+namespace {
+
+// The primitive with the fewest float32 steps, by its own position (geometry) and as seen from
+// `eye` (view).
+struct Survey {
+  Worst geometry, view;
+};
+
+Survey survey(const Scene& scene, const glm::dvec3& eye) {
   const double eye_magnitude = largest_coordinate(eye);
   std::vector<Frame> frames(scene.nodes.size());
-  Worst geometry, view;
+  Survey s;
   for (std::size_t i = 0; i < scene.nodes.size(); ++i) {  // pre-order: a parent's frame is ready
     const Node& n = scene.nodes[i];
     const Frame base = n.parent < 0 ? Frame{} : frames[static_cast<std::size_t>(n.parent)];
@@ -86,32 +95,47 @@ void check_precision(Scene& scene) {
     const double size = feature_size(n) * base.smallest_scale;
     const double magnitude = largest_coordinate(transform_box(n.bounds, base.linear, base.offset));
     const double steps = size / float32_spacing(magnitude);
-    if (steps < geometry.steps) geometry = {static_cast<int>(i), steps, size, magnitude, false};
+    if (steps < s.geometry.steps) s.geometry = {static_cast<int>(i), steps, size, magnitude, false};
     const bool eye_sets = float32_spacing(eye_magnitude) > float32_spacing(magnitude);
     const double seen = eye_sets ? eye_magnitude : magnitude;
     const double seen_steps = size / float32_spacing(seen);
-    if (seen_steps < view.steps) view = {static_cast<int>(i), seen_steps, size, seen, eye_sets};
+    if (seen_steps < s.view.steps) s.view = {static_cast<int>(i), seen_steps, size, seen, eye_sets};
   }
-  if (geometry.steps < kMinFeatureSteps) {
-    const Node& n = scene.nodes[static_cast<std::size_t>(geometry.node)];
+  return s;
+}
+
+std::optional<std::string> view_warning(const Scene& scene, const Worst& view) {
+  if (!(view.steps < kWarnFeatureSteps)) return std::nullopt;
+  const Node& n = scene.nodes[static_cast<std::size_t>(view.node)];
+  return format_error(
+      n.loc,
+      "warning: " + describe(n, view) +
+          fmt::format(" (fewer than {:g}), so renders lose precision there: noisy surfaces and rays that stall; "
+                      "move the scene{} towards the origin",
+                      kWarnFeatureSteps, view.eye ? " and the camera" : ""),
+      shorten_path(n.where));
+}
+
+}  // namespace
+
+void check_precision(Scene& scene) {
+  const Survey s = survey(scene, camera_or_default(scene).eye);
+  if (s.geometry.steps < kMinFeatureSteps) {
+    const Node& n = scene.nodes[static_cast<std::size_t>(s.geometry.node)];
     throw_input_error(n.loc,
-                      describe(n, geometry) +
+                      describe(n, s.geometry) +
                           fmt::format(", and at least {:g} are needed to represent it; move the scene towards the "
                                       "origin or scale it up",
                                       kMinFeatureSteps),
                       shorten_path(n.where));
   }
-  if (view.steps < kWarnFeatureSteps) {
-    const Node& n = scene.nodes[static_cast<std::size_t>(view.node)];
-    scene.warnings.push_back(format_error(
-        n.loc,
-        "warning: " + describe(n, view) +
-            fmt::format(" (fewer than {:g}), so renders lose precision there: noisy surfaces and rays that stall; "
-                        "move the scene{} towards the origin",
-                        kWarnFeatureSteps, view.eye ? " and the camera" : ""),
-        shorten_path(n.where)));
-  }
+  if (auto w = view_warning(scene, s.view)) scene.warnings.push_back(*w);
 }
 
 }  // namespace detail
+
+std::optional<std::string> precision_warning(const Scene& scene, const glm::dvec3& eye) {
+  return detail::view_warning(scene, detail::survey(scene, eye).view);
+}
+
 }  // namespace qtrace::scene

@@ -191,6 +191,10 @@ glm::dvec3 default_color();         // (0.75, 0.75, 0.75)
 // [2^(e-1), 2^e), e.g. 64 at 1e9 and 2^-23 at 1.
 double float32_spacing(double magnitude);
 
+// The float32 precision warning of scene.warnings (kWarnFeatureSteps) for a camera at `eye`
+// instead of the scene's own: for a camera given on the command line. None when the view is fine.
+std::optional<std::string> precision_warning(const Scene& scene, const glm::dvec3& eye);
+
 // ---- Reading ---------------------------------------------------------------------------------------
 // By extension: .json, .csg, or .scad (converted by running `openscad -o tmp.csg file.scad` when
 // openscad is on PATH; otherwise an InputError says so). An unreadable file is an InputError

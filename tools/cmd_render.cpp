@@ -107,7 +107,13 @@ int run_render(const RenderOptions& o) {
   render::RenderSettings settings = scene_settings(sc, size, o.iterations);
   settings.repeat = o.repeat;
   settings.tile = std::uint32_t(o.tile);
-  if (!o.eye.empty()) settings.camera.eye = parse_vec3(o.eye, "--eye");
+  if (!o.eye.empty()) {
+    settings.camera.eye = parse_vec3(o.eye, "--eye");
+    // The scene was checked with its own camera; a warning it did not get may apply to this eye.
+    if (sc.warnings.empty())
+      if (auto warning = scene::precision_warning(sc, settings.camera.eye))
+        std::fprintf(stderr, "qtrace: %s\n", warning->c_str());
+  }
   if (!o.target.empty()) settings.camera.target = parse_vec3(o.target, "--target");
   if (!o.up.empty()) settings.camera.up = parse_vec3(o.up, "--up");
   if (o.fov != 0) settings.camera.fov_y_deg = o.fov;
@@ -258,7 +264,8 @@ void add_render_command(CLI::App& app, Run& run) {
   cmd->add_option("--eye", o->eye, "camera position x,y,z (overrides the scene camera)");
   cmd->add_option("--target", o->target, "camera target x,y,z");
   cmd->add_option("--up", o->up, "camera up vector x,y,z");
-  cmd->add_option("--fov", o->fov, "vertical field of view in degrees, in (0, 180)");
+  cmd->add_option("--fov", o->fov, "vertical field of view in degrees, in (0, 180); the pixel cone limits it further: tan(fov/2) / height <= 0.5 "
+                  "(docs/tracers.md, \"Widest cone\")");
   cmd->add_option("-o,--output", o->color, "shaded colour image (.png)");
   cmd->add_option("--depth", o->depth, "depth (.exr, float32 channel Z, +inf where the ray missed)");
   cmd->add_option("--normal", o->normal, "normals (.exr, channels N.X N.Y N.Z, 0 on a miss)");

@@ -6,7 +6,7 @@ JIT), the pruning build, one timed frame, the time to the first image and the pe
 pruning on and off, for random scenes of spheres and boxes (tools/random-scene.py).
 
 Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--method sphere]
-                           [--prune on,off] [--timeout 900] [--field-rays R] N [N ...] > table.md
+                           [--prune on,off] [--timeout 900] [--repeat 3] [--field-rays R] N [N ...] > table.md
 
 Each measurement is one `qtrace render ... --stats` process; "first image" is that process's wall
 time, from start to exit, and "peak RSS" its maximum resident set. A run that exceeds the timeout
@@ -15,7 +15,6 @@ is reported as such rather than left out.
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -27,18 +26,28 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 def run_one(args, scene, prune, out):
     stats = os.path.join(out, "stats.json")
     cmd = [args.qtrace, "render", scene, "--method", args.method, "--size", args.size, "--iterations", "32",
-           "--repeat", "3", "--prune", prune, "--stats", stats] + args.extra
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+           "--repeat", str(args.repeat), "--prune", prune, "--stats", stats] + args.extra
     start = time.monotonic()
-    try:
-        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, timeout=args.timeout)
-    except subprocess.TimeoutExpired:
-        return None, f"over {args.timeout} s"
-    wall = time.monotonic() - start
-    # ru_maxrss of the children is the largest so far; processes run one at a time and grow with N.
-    rss = max(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, before)
+    with tempfile.TemporaryFile(mode="w+") as err:
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, text=True)
+        # Reap the child here with wait4, which reports its own peak resident size (the children's
+        # rusage would be the largest of all runs so far).
+        while True:
+            pid, status, usage = os.wait4(p.pid, os.WNOHANG)
+            if pid == p.pid:
+                break
+            if time.monotonic() - start > args.timeout:
+                p.kill()
+                os.wait4(p.pid, 0)
+                return None, f"over {args.timeout} s"
+            time.sleep(0.05)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        wall = time.monotonic() - start
+        rss = usage.ru_maxrss  # KiB on Linux
+        err.seek(0)
+        stderr = err.read().strip()
     if p.returncode != 0:
-        return None, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
+        return None, stderr.splitlines()[-1] if stderr else f"exit {p.returncode}"
     with open(stats) as f:
         s = json.load(f)
     s["_wall_s"] = wall
@@ -54,11 +63,12 @@ def main():
     ap.add_argument("--method", default="sphere")
     ap.add_argument("--prune", default="on,off")
     ap.add_argument("--timeout", type=int, default=900)
+    ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--field-rays", type=int, help="quadric methods: rays per field grid point")
     args = ap.parse_args()
     args.extra = ["--field-rays", str(args.field_rays)] if args.field_rays else []
 
-    print(f"`qtrace render --method {args.method} --size {args.size} --iterations 32 --repeat 3`, "
+    print(f"`qtrace render --method {args.method} --size {args.size} --iterations 32 --repeat {args.repeat}`, "
           "random spheres and boxes (tools/random-scene.py N 1)\n")
     print("| primitives | prune | eval | scene GLSL KiB | SPIR-V KiB | glslang ms | pipeline ms | first dispatch ms | prune build ms "
           "| tape MiB | prims/eval | field build ms | frame ms | first image s | peak RSS MiB |")

@@ -231,6 +231,12 @@ TEST(ExtremesCli, AScenePastFloat32PrecisionIsRejectedOrWarnedAbout) {
   auto near = run_qtrace({"emit-glsl", far_sphere("1e3")});
   EXPECT_EQ(near.exit_code, 0);
   EXPECT_FALSE(contains(near.output, "warning")) << near.output;
+  // The same scene seen from a far --eye: the view is degraded, and the warning says the eye sets it.
+  auto far_eye = run_qtrace({"render", far_sphere("1e3"), "--size", "32x24", "--repeat", "1", "--eye", "1e5,0,3",
+                             "--target", "1e3,0,0", "-o", dir + "/eye.png"});
+  EXPECT_EQ(far_eye.exit_code, 0) << far_eye.output;
+  EXPECT_TRUE(contains(far_eye.output, "(the camera's eye)")) << far_eye.output;
+  EXPECT_TRUE(contains(far_eye.output, "move the scene and the camera towards the origin")) << far_eye.output;
 }
 
 }  // namespace

@@ -186,7 +186,13 @@ float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3
     const std::uint32_t merges = (ctrl >> QT_TAPE_MERGES_SHIFT) & 7u;
     for (std::uint32_t j = 0; j < merges; ++j) {
       const std::uint32_t op = (ctrl >> (QT_TAPE_OPS + 2 * j)) & 3u;
-      const float k = j < 2 ? f32(t[10 + j]) : f32(t[4 * L.k_texel + (j - 2)]);
+      // Radii are stored only where a smooth merge needs one (texel 2, then the k texel).
+      const bool smooth = op == QT_TAPE_OP_SMIN || op == QT_TAPE_OP_SMAX;
+      if (smooth && !(j < 2 ? L.texel2 : L.k_texel >= 0)) {
+        ADD_FAILURE() << "a smooth merge without a stored radius";
+        return 0.0f;
+      }
+      const float k = !smooth ? 0.0f : j < 2 ? f32(t[10 + j]) : f32(t[4 * L.k_texel + (j - 2)]);
       const float b = stack.back(), a = stack[stack.size() - 2];
       float r = op == QT_TAPE_OP_MAX ? std::max(a, b) : std::min(a, b);
       if (op == QT_TAPE_OP_SMIN) r = float(scene::cpu::op_smin(a, b, k));
