@@ -18,10 +18,12 @@ namespace qtrace::render {
 // per-cell instruction tape and its interpreter, or the inlined scene with per-primitive guards.
 enum class PruneMode { tape, guards };
 
-// Scenes with more primitives are not inlined as GLSL: compiling and JIT-compiling the inlined
-// code grows with the scene (4096 spheres: 21 s of pipeline creation and 15 s of JIT on lavapipe),
-// so their whole-scene evaluation runs the tape interpreter on the full expression instead.
-inline constexpr int kMaxInlinePrimitives = 4096;
+// Scenes with more primitives are not inlined as GLSL: the LLVM JIT of the inlined code grows
+// faster than the scene (lavapipe, cold cache: 512 spheres 9.7 s, 1024 about 40 s, 4096 over 15
+// minutes), while the tape interpreter on the full expression compiles once, in well under a second,
+// and runs a frame within 1.7 times the inlined code's time (docs/pruning.md, "Scale"). Their
+// whole-scene evaluations, the ground truth included, run that interpreter (float32).
+inline constexpr int kMaxInlinePrimitives = 1024;
 
 struct PruneOptions {
   bool build = true;             // build the pruning grid and its tapes

@@ -10,7 +10,8 @@ Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--met
 
 Each measurement is one `qtrace render ... --stats` process; "first image" is that process's wall
 time, from start to exit, and "peak RSS" its maximum resident set. A run that exceeds the timeout
-is reported as such rather than left out.
+is reported as such rather than left out. Mesa's shader cache is disabled
+(MESA_SHADER_CACHE_DISABLE=true), so every first dispatch is the cold JIT a first run pays.
 """
 import argparse
 import json
@@ -29,7 +30,9 @@ def run_one(args, scene, prune, out):
            "--repeat", str(args.repeat), "--prune", prune, "--stats", stats] + args.extra
     start = time.monotonic()
     with tempfile.TemporaryFile(mode="w+") as err:
-        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, text=True)
+        # A cold JIT, as on a first run: Mesa's shader cache would otherwise serve a repeated scene.
+        env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true")
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, text=True, env=env)
         # Reap the child here with wait4, which reports its own peak resident size (the children's
         # rusage would be the largest of all runs so far).
         while True:
