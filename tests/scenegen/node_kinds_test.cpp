@@ -82,7 +82,7 @@ TEST(scenegenKinds, EveryKindIsDocumented) {
   for (const scene::NodeKindInfo& k : scene::node_kinds()) {
     EXPECT_NE(doc.find("`" + std::string(k.keyword) + "`"), std::string::npos) << k.keyword << " is not in docs/scene-format.md";
   }
-  for (const std::string limit : {"256", "32768", "131072", "65536", "4096", "1e9", "64 MiB", "QTRACE_REGEN_GOLDEN"}) {
+  for (const std::string limit : {"256", "32768", "131072", "65536", "up to 1024 are also inlined", "1e9", "64 MiB", "QTRACE_REGEN_GOLDEN"}) {
     EXPECT_NE(doc.find(limit), std::string::npos) << limit;
   }
 }
