@@ -17,7 +17,8 @@
 // each point evaluates only the part of the scene its cell of the pruning grid needs, with the
 // scene's data in two texel buffers), and the scene's generated constants come from the virtual
 // file "scene_tape.glsl". QTRACE_FLOAT64 is not available then: the float64 ground truth always
-// evaluates the whole scene.
+// evaluates the whole scene. With QT_PRUNE_INLINE_OUTSIDE as well, points outside the pruning grid
+// evaluate the inlined scene.glsl instead of the full expression's tape (docs/pruning.md, §4).
 #ifndef QTRACE_SCENE_API_GLSL
 #define QTRACE_SCENE_API_GLSL
 
@@ -29,6 +30,17 @@
 #define rvec3 vec3
 #define rmat3 mat3
 #define R(x) real(x)
+#ifdef QT_PRUNE_INLINE_OUTSIDE
+// Points outside the pruning grid (rays from the camera, before they reach the scene) evaluate the
+// whole scene inlined, as qt_inline_sdf: exact, and faster there than the interpreter on the full
+// expression. It includes the glsl/sdf/ files of the tape's leaf kinds too.
+#define sdf qt_inline_sdf
+#define QT_SCENE_COLOR 0
+#include "scene.glsl"
+#undef QT_SCENE_COLOR
+#undef sdf
+#define QT_TAPE_LIBRARY_INCLUDED 1
+#endif
 #include "scene_tape.glsl"
 #include "prune/tape.glsl"
 #undef R

@@ -39,13 +39,13 @@ std::vector<std::uint8_t> as_rgba8(const std::vector<std::byte>& bytes) {
 }  // namespace
 
 engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field,
-                                          SceneEval eval) {
+                                          SceneEval eval, bool inline_outside) {
   if (float64 && eval != SceneEval::inline_glsl) throw std::invalid_argument("render pass: float64 needs the inline scene");
   engine::CompileRequest request;
   request.entry_file = "render.comp";
   if (with_field) request.defines.emplace_back("QT_USES_FIELD", "1");
   if (float64) request.defines.emplace_back("QTRACE_FLOAT64", "1");
-  add_scene_source(request, scene, eval);
+  add_scene_source(request, scene, eval, inline_outside);
   request.virtual_files["method.glsl"] = method_glsl(method);
   return request;
 }
@@ -78,7 +78,10 @@ struct Renderer::Impl {
     }
 
     CompileStats stats;
-    CompileRequest request = render_pass_source(scene, settings.method, float64, field != nullptr, eval);
+    // Rays from the camera cross the space outside the pruning grid, where the inlined scene is
+    // faster than the interpreter on the full expression.
+    CompileRequest request = render_pass_source(scene, settings.method, float64, field != nullptr, eval,
+                                                inline_outside_grid(scene, eval, settings.from_camera));
     request.defines.insert(request.defines.end(), settings.test_defines.begin(), settings.test_defines.end());
     auto spirv = compile_compute(request, &stats);
     timing.glslang_ms = stats.milliseconds;

@@ -42,9 +42,10 @@ struct RenderResult {
 // The GLSL of the render pass for `method` on `scene`: glsl/render.comp with the scene as `eval`
 // evaluates it (render/scene_shader.hpp), the generated method.glsl, the quadric field's
 // declarations (with_field; the methods that use the field need them) and the float64 scene
-// (float64; inline evaluation only). Tests compile every variant without a GPU.
+// (float64; inline evaluation only), and with inline_outside the inlined scene for the points
+// outside the pruning grid (add_scene_source). Tests compile every variant without a GPU.
 engine::CompileRequest render_pass_source(const SceneShader& scene, Method method, bool float64, bool with_field,
-                                          SceneEval eval = SceneEval::inline_glsl);
+                                          SceneEval eval = SceneEval::inline_glsl, bool inline_outside = false);
 
 class Renderer {
  public:

@@ -68,7 +68,11 @@ const scene::Tape* scene_tape(const SceneShader& s, SceneEval e) {
   return nullptr;
 }
 
-void add_scene_source(engine::CompileRequest& r, const SceneShader& s, SceneEval e) {
+bool inline_outside_grid(const SceneShader& s, SceneEval e, bool from_camera) {
+  return from_camera && e == SceneEval::pruned && !s.glsl.empty();
+}
+
+void add_scene_source(engine::CompileRequest& r, const SceneShader& s, SceneEval e, bool inline_outside) {
   if (e == SceneEval::inline_glsl) {
     r.virtual_files["scene.glsl"] = s.glsl;
     return;
@@ -83,6 +87,12 @@ void add_scene_source(engine::CompileRequest& r, const SceneShader& s, SceneEval
   }
   r.defines.emplace_back("QT_PRUNE", "1");
   if (e == SceneEval::full_tape) r.defines.emplace_back("QT_TAPE_UNPRUNED", "1");
+  if (inline_outside) {
+    if (e != SceneEval::pruned || s.glsl.empty())
+      throw std::logic_error("add_scene_source: inline_outside needs a pruned evaluation of an inlined scene");
+    r.defines.emplace_back("QT_PRUNE_INLINE_OUTSIDE", "1");
+    r.virtual_files["scene.glsl"] = s.glsl;
+  }
   r.virtual_files["scene_tape.glsl"] = tape->glsl;
 }
 

@@ -77,7 +77,14 @@ const char* scene_eval_name(SceneEval e);  // "inline", "pruned", "full-tape", "
 SceneEval scene_eval(const SceneShader& scene, bool prune, bool ground_truth, PruneMode mode = PruneMode::tape);
 
 // Adds what a shader including scene_api.glsl needs for `eval`: its defines and virtual files.
-void add_scene_source(engine::CompileRequest& request, const SceneShader& scene, SceneEval eval);
+// With inline_outside (pruned evaluations of a scene that is also inlined; rays that start at the
+// camera), points outside the pruning grid evaluate the inlined scene instead of the interpreter on
+// the full expression: the same value, faster (docs/pruning.md, §4).
+void add_scene_source(engine::CompileRequest& request, const SceneShader& scene, SceneEval eval,
+                      bool inline_outside = false);
+
+// Whether a pass that evaluates `eval` and starts rays at the camera (from_camera) gets inline_outside.
+bool inline_outside_grid(const SceneShader& scene, SceneEval eval, bool from_camera);
 
 // The tape a tape evaluation reads (null for inline_glsl).
 const scene::Tape* scene_tape(const SceneShader& scene, SceneEval eval);

@@ -78,15 +78,18 @@ float qt_tape_texel_float(int texel, int component) {
 
 // Runs the tape of p's cell. With want_color (a constant at each call), also the colour rule of the
 // scene format: the colour of the first operand equal to the hard min (max) of an operator's operands.
-float qt_tape_eval(vec3 p, const bool want_color, out vec3 color) {
-    uvec4 entry = texelFetch(qt_scene_cells, qt_tape_entry(p));
+// With skip, the instructions are not run (the caller evaluates p another way); the leaves of the
+// entry are counted all the same.
+float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 color) {
+    uvec4 entry = texelFetch(qt_scene_cells, cell);
     qt_leaf_evaluations += entry.z;
+    uint count = skip ? 0u : entry.y;
     // The stack (generated in scene_tape.glsl for this scene's depth): qs0 on top; qe, qc the colour
     // selectors and colours.
     QT_TAPE_STACK_DECLARE
     QT_TAPE_COLOR_DECLARE
     int base = int(entry.x);
-    for (uint i = 0u; i < entry.y; ++i, base += QT_TAPE_STRIDE) {
+    for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
         uvec4 t0 = texelFetch(qt_scene_tape, base);
         uvec4 t1 = texelFetch(qt_scene_tape, base + 1);
         uint ctrl = t0.x;
@@ -142,13 +145,25 @@ float qt_tape_eval(vec3 p, const bool want_color, out vec3 color) {
 
 float sdf(vec3 p) {
     vec3 unused;
-    return qt_tape_eval(p, false, unused);
+    int cell = qt_tape_entry(p);
+#ifdef QT_PRUNE_INLINE_OUTSIDE
+    // Outside the grid, the inlined scene (scene_api.glsl), and the tape runs no instruction. A device
+    // that branches skips the inlined scene where no lane of a group is outside; lavapipe runs it for
+    // every evaluation, masked, as it runs every branch (docs/pruning.md, §4).
+    bool outside = cell == QT_TAPE_FULL_ENTRY;
+    float d = 0.0;
+    if (outside) d = qt_inline_sdf(p);
+    float t = qt_tape_eval(p, cell, outside, false, unused);
+    return outside ? d : t;
+#else
+    return qt_tape_eval(p, cell, false, false, unused);
+#endif
 }
 
 vec3 sdf_color(vec3 p) {
 #if QT_TAPE_COLOR_TEXEL >= 0
     vec3 c;
-    qt_tape_eval(p, true, c);
+    qt_tape_eval(p, qt_tape_entry(p), false, true, c);
     return c;
 #else
     return QT_TAPE_UNIFORM_COLOR;

@@ -146,5 +146,50 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
   }
 }
 
+// Rays from the camera cross the space outside the pruning grid, where the pass evaluates the inlined
+// scene (QT_PRUNE_INLINE_OUTSIDE): the renders still agree with the unpruned ones as above.
+TEST_F(PruneGpu, RendersFromTheCameraAgreeWithAndWithoutPruning) {
+  constexpr std::uint32_t W = 160, H = 120;
+  for (int model : {2, 5, 7, 8}) {
+    SCOPED_TRACE("model" + std::to_string(model));
+    const scene::Scene sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" /
+                                              ("model" + std::to_string(model) + ".json"));
+    const render::SceneShader shader = forced_prune(sc);
+    ASSERT_TRUE(render::inline_outside_grid(shader, render::SceneEval::pruned, true));
+    render::RenderSettings s;
+    s.width = W;
+    s.height = H;
+    s.max_iterations = 32;
+    s.camera = scene::camera_or_default(sc);
+    s.shade = false;
+    s.from_camera = true;
+    for (auto method : {render::Method::sphere, render::Method::enhanced}) {
+      SCOPED_TRACE(std::string(render::method_name(method)));
+      s.method = method;
+      s.prune = false;
+      const auto off = render::Renderer(ctx(), shader, s).render();
+      s.prune = true;
+      const auto on = render::Renderer(ctx(), shader, s).render();
+      ASSERT_EQ(on.eval, render::SceneEval::pruned);
+      int differ = 0, hits = 0;
+      double worst = 0;
+      for (std::size_t i = 0; i < on.images.pixels(); ++i) {
+        const auto a = off.images.aov_at(i), b = on.images.aov_at(i);
+        differ += a.status != b.status;
+        if (a.status == render::kStatusHit && b.status == render::kStatusHit) {
+          ++hits;
+          worst = std::max(worst, std::abs(double(a.depth) - b.depth));
+        }
+      }
+      EXPECT_GT(hits, int(W * H / 20));
+      EXPECT_LE(differ, 2) << "more than 0.01 % of the pixels";
+      EXPECT_LE(worst, 1e-5 * sc.bounds.diagonal());
+      // Outside the grid every leaf is counted, inside only the cell's.
+      const auto counts = render::count_rays(on.images, sc.primitive_count);
+      EXPECT_LT(counts.mean_active_primitives, sc.primitive_count);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qtrace

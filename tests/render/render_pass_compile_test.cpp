@@ -1,7 +1,8 @@
 // Every variant of the render pass compiles through the engine's glslang path, without a GPU: each
 // method of the table (render/methods.def) in float32 and with the float64 scene, with the quadric
 // field's declarations and, for the methods that do not read the field, without them; and each
-// method with the scene from the pruned tape and from the full tape.
+// method with the scene from the pruned tape (also with the inlined scene outside the grid, as for
+// rays from the camera) and from the full tape.
 #include <gtest/gtest.h>
 
 #include "engine/error.hpp"
@@ -37,12 +38,14 @@ TEST(RenderPassCompile, EveryMethodPrecisionAndFieldVariant) {
     }
   }
   for (const auto& m : render::methods()) {
-    for (auto eval : {render::SceneEval::pruned, render::SceneEval::full_tape}) {
+    for (int v = 0; v < 3; ++v) {
+      const auto eval = v == 1 ? render::SceneEval::full_tape : render::SceneEval::pruned;
+      const bool inline_outside = v == 2;
       ++variants;
-      SCOPED_TRACE(std::string(m.name) + " " + render::scene_eval_name(eval));
+      SCOPED_TRACE(std::string(m.name) + " " + render::scene_eval_name(eval) + (inline_outside ? ", inline outside" : ""));
       try {
         const auto spirv = engine::compile_compute(
-            render::render_pass_source(shader, m.method, false, render::uses_field(m.method), eval));
+            render::render_pass_source(shader, m.method, false, render::uses_field(m.method), eval, inline_outside));
         EXPECT_EQ(spirv.at(0), 0x07230203u);
         ++compiled;
       } catch (const engine::ShaderCompileError& e) {
