@@ -8,7 +8,7 @@
 //     double sdf(dvec3 p)       the same tree in double precision, with double literals.
 //
 // "scene.glsl" is generated per scene by scenegen (glsl_emitter.hpp) and supplied to the compiler
-// as a virtual file. It is written once with the precision macros below and included once per
+// as a virtual file. It is written once with the precision macros of glsl/precision/ and included once per
 // precision; the glsl/sdf/ library files it includes are written the same way. Literals are
 // written R(<x>lf): a double constant, converted to real at compile time (so the float pass holds
 // no double at all). The macros are removed again at the end, so that shaders may use the names.
@@ -25,11 +25,7 @@
 #ifdef QT_PRUNE
 // The pruned scene (docs/pruning.md): the generated scene_tape.glsl (this scene's constants and the
 // glsl/sdf/ files of its leaf kinds) and the tape interpreter, in float32.
-#define real float
-#define rvec2 vec2
-#define rvec3 vec3
-#define rmat3 mat3
-#define R(x) real(x)
+#include "precision/float.glsl"
 #ifdef QT_PRUNE_INLINE_OUTSIDE
 // Points outside the pruning grid (rays from the camera, before they reach the scene) evaluate the
 // whole scene inlined, as qt_inline_sdf: exact, and faster there than the interpreter on the full
@@ -43,58 +39,30 @@
 #endif
 #include "scene_tape.glsl"
 #include "prune/tape.glsl"
-#undef R
-#undef rmat3
-#undef rvec3
-#undef rvec2
-#undef real
+#include "precision/end.glsl"
 #elif defined(QT_GUARDS)
 // Guarded inline code (docs/pruning.md): the generated scene.glsl with guards, in float32 only.
-#define real float
-#define rvec2 vec2
-#define rvec3 vec3
-#define rmat3 mat3
-#define R(x) real(x)
+#include "precision/float.glsl"
 #include "scene_grid.glsl"
 #include "prune/guards.glsl"
 #define QT_SCENE_COLOR 1
 #include "scene.glsl"
 #undef QT_SCENE_COLOR
-#undef R
-#undef rmat3
-#undef rvec3
-#undef rvec2
-#undef real
+#include "precision/end.glsl"
 #else
 
-#define real float
-#define rvec2 vec2
-#define rvec3 vec3
-#define rmat3 mat3
-#define R(x) real(x)
+#include "precision/float.glsl"
 #define QT_SCENE_COLOR 1
 #include "scene.glsl"
 #undef QT_SCENE_COLOR
-#undef R
-#undef rmat3
-#undef rvec3
-#undef rvec2
-#undef real
+#include "precision/end.glsl"
 
 #ifdef QTRACE_FLOAT64
-#define real double
-#define rvec2 dvec2
-#define rvec3 dvec3
-#define rmat3 dmat3
-#define R(x) real(x)
+#include "precision/double.glsl"
 #define QT_SCENE_COLOR 0
 #include "scene.glsl"
 #undef QT_SCENE_COLOR
-#undef R
-#undef rmat3
-#undef rvec3
-#undef rvec2
-#undef real
+#include "precision/end.glsl"
 #endif
 
 #endif  // QT_PRUNE

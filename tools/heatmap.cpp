@@ -74,20 +74,24 @@ void draw_legend(Heatmap& h, int top, int s, const std::string& left, const std:
   draw_number(h, right, h.width - right_w - 2, label_y, s);
 }
 
-}  // namespace
-
-std::array<std::uint8_t, 3> heat_color(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  // Piecewise-linear through five anchors.
-  static constexpr double anchors[5][3] = {
-      {0.05, 0.05, 0.35}, {0.0, 0.45, 0.85}, {0.1, 0.85, 0.75}, {0.95, 0.85, 0.1}, {0.85, 0.1, 0.05}};
-  const double x = t * 4;
+// The colour at t in [0, 1] of a piecewise-linear scale through five equally spaced anchors.
+std::array<std::uint8_t, 3> through_anchors(const double (&anchors)[5][3], double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * 4;
   const int i = std::min(int(x), 3);
   const double f = x - i;
   std::array<std::uint8_t, 3> c;
   for (int k = 0; k < 3; ++k)
     c[k] = std::uint8_t(std::lround(255 * (anchors[i][k] * (1 - f) + anchors[i + 1][k] * f)));
   return c;
+}
+
+}  // namespace
+
+std::array<std::uint8_t, 3> heat_color(double t) {
+  // Piecewise-linear through five anchors.
+  static constexpr double anchors[5][3] = {
+      {0.05, 0.05, 0.35}, {0.0, 0.45, 0.85}, {0.1, 0.85, 0.75}, {0.95, 0.85, 0.1}, {0.85, 0.1, 0.05}};
+  return through_anchors(anchors, t);
 }
 
 Heatmap make_heatmap(const std::vector<float>& values, int width, int height) {
@@ -109,18 +113,11 @@ Heatmap make_heatmap(const std::vector<float>& values, int width, int height) {
 }
 
 std::array<std::uint8_t, 3> diverging_color(double t) {
-  t = std::clamp(t, 0.0, 1.0);
   // Blue through a light grey to red, piecewise-linear through five anchors; symmetric in lightness,
   // so that equal distances from the centre look equally strong on either side.
   static constexpr double anchors[5][3] = {
       {0.10, 0.20, 0.60}, {0.40, 0.60, 0.90}, {0.92, 0.92, 0.92}, {0.90, 0.55, 0.40}, {0.65, 0.08, 0.10}};
-  const double x = t * 4;
-  const int i = std::min(int(x), 3);
-  const double f = x - i;
-  std::array<std::uint8_t, 3> c;
-  for (int k = 0; k < 3; ++k)
-    c[k] = std::uint8_t(std::lround(255 * (anchors[i][k] * (1 - f) + anchors[i + 1][k] * f)));
-  return c;
+  return through_anchors(anchors, t);
 }
 
 std::string legend_label(double v) {

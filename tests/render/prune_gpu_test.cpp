@@ -26,6 +26,42 @@ render::SceneShader forced_prune(const scene::Scene& sc, int resolution = render
   return render::scene_shader(sc, o);
 }
 
+scene::Scene paper_scene(int model) {
+  return scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" /
+                           ("model" + std::to_string(model) + ".json"));
+}
+
+// Tracing only (no shading), 32 iterations, the scene's camera.
+render::RenderSettings trace_settings(const scene::Scene& sc, std::uint32_t width, std::uint32_t height) {
+  render::RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.max_iterations = 32;
+  s.camera = scene::camera_or_default(sc);
+  s.shade = false;
+  return s;
+}
+
+// How two renders of the same view agree: pixels whose status differs, and where both hit, their
+// count and the largest depth difference.
+struct Agreement {
+  int status_differs = 0, both_hit = 0;
+  double worst_depth = 0;
+};
+
+Agreement agreement(const render::RenderImages& a, const render::RenderImages& b) {
+  Agreement r;
+  for (std::size_t i = 0; i < a.pixels(); ++i) {
+    const auto pa = a.aov_at(i), pb = b.aov_at(i);
+    r.status_differs += pa.status != pb.status;
+    if (pa.status == render::kStatusHit && pb.status == render::kStatusHit) {
+      ++r.both_hit;
+      r.worst_depth = std::max(r.worst_depth, std::abs(double(pa.depth) - pb.depth));
+    }
+  }
+  return r;
+}
+
 // 1000 points per shipped scene (in the box grown by 25 %), the pruned tape and the full tape on
 // the GPU against the CPU reference: values within the float32 tolerance of the inline test
 // (1e-5 of the scene size), colours equal.
@@ -94,15 +130,9 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
               "primitives per evaluation\n");
   for (int model = 0; model <= 8; ++model) {
     SCOPED_TRACE("model" + std::to_string(model));
-    const scene::Scene sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" /
-                                              ("model" + std::to_string(model) + ".json"));
+    const scene::Scene sc = paper_scene(model);
     const render::SceneShader shader = forced_prune(sc);
-    render::RenderSettings s;
-    s.width = W;
-    s.height = H;
-    s.max_iterations = 32;
-    s.camera = scene::camera_or_default(sc);
-    s.shade = false;
+    render::RenderSettings s = trace_settings(sc, W, H);
     s.method = render::Method::reference;
     const auto truth = render::Renderer(ctx(), shader, s).render();
     for (auto method : {render::Method::sphere, render::Method::enhanced}) {
@@ -113,14 +143,9 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
       const auto on = render::Renderer(ctx(), shader, s).render();
       ASSERT_EQ(off.eval, render::SceneEval::inline_glsl);
       ASSERT_EQ(on.eval, render::SceneEval::pruned);
-      int differ = 0;
-      double worst = 0;
-      for (std::size_t i = 0; i < on.images.pixels(); ++i) {
-        const auto a = off.images.aov_at(i), b = on.images.aov_at(i);
-        differ += a.status != b.status;
-        if (a.status == render::kStatusHit && b.status == render::kStatusHit)
-          worst = std::max(worst, std::abs(double(a.depth) - b.depth));
-      }
+      const Agreement g = agreement(off.images, on.images);
+      const int differ = g.status_differs;
+      const double worst = g.worst_depth;
       const auto acc_off = render::compare_to_truth(off.images, truth.images);
       const auto acc_on = render::compare_to_truth(on.images, truth.images);
       const auto counts = render::count_rays(on.images, sc.primitive_count);
@@ -152,16 +177,10 @@ TEST_F(PruneGpu, RendersFromTheCameraAgreeWithAndWithoutPruning) {
   constexpr std::uint32_t W = 160, H = 120;
   for (int model : {2, 5, 7, 8}) {
     SCOPED_TRACE("model" + std::to_string(model));
-    const scene::Scene sc = scene::load_scene(std::filesystem::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "paper" /
-                                              ("model" + std::to_string(model) + ".json"));
+    const scene::Scene sc = paper_scene(model);
     const render::SceneShader shader = forced_prune(sc);
     ASSERT_TRUE(render::inline_outside_grid(shader, render::SceneEval::pruned, true));
-    render::RenderSettings s;
-    s.width = W;
-    s.height = H;
-    s.max_iterations = 32;
-    s.camera = scene::camera_or_default(sc);
-    s.shade = false;
+    render::RenderSettings s = trace_settings(sc, W, H);
     s.from_camera = true;
     for (auto method : {render::Method::sphere, render::Method::enhanced}) {
       SCOPED_TRACE(std::string(render::method_name(method)));
@@ -171,19 +190,10 @@ TEST_F(PruneGpu, RendersFromTheCameraAgreeWithAndWithoutPruning) {
       s.prune = true;
       const auto on = render::Renderer(ctx(), shader, s).render();
       ASSERT_EQ(on.eval, render::SceneEval::pruned);
-      int differ = 0, hits = 0;
-      double worst = 0;
-      for (std::size_t i = 0; i < on.images.pixels(); ++i) {
-        const auto a = off.images.aov_at(i), b = on.images.aov_at(i);
-        differ += a.status != b.status;
-        if (a.status == render::kStatusHit && b.status == render::kStatusHit) {
-          ++hits;
-          worst = std::max(worst, std::abs(double(a.depth) - b.depth));
-        }
-      }
-      EXPECT_GT(hits, int(W * H / 20));
-      EXPECT_LE(differ, 2) << "more than 0.01 % of the pixels";
-      EXPECT_LE(worst, 1e-5 * sc.bounds.diagonal());
+      const Agreement g = agreement(off.images, on.images);
+      EXPECT_GT(g.both_hit, int(W * H / 20));
+      EXPECT_LE(g.status_differs, 2) << "more than 0.01 % of the pixels";
+      EXPECT_LE(g.worst_depth, 1e-5 * sc.bounds.diagonal());
       // Outside the grid every leaf is counted, inside only the cell's.
       const auto counts = render::count_rays(on.images, sc.primitive_count);
       EXPECT_LT(counts.mean_active_primitives, sc.primitive_count);
