@@ -219,7 +219,8 @@ int run_bench(const BenchOptions& o) {
     nlohmann::json vs = render::accuracy_json(a, diag);
     vs["depth_error_sum_vs_sphere"] = r.rel_error_vs_sphere;
     js.push_back({{"scene", scene}, {"primitives", scenes[r.scene].primitive_count}, {"iterations", r.iterations},
-                  {"method", name}, {"width", size.width}, {"height", size.height}, {"start", start_name},
+                  {"method", name}, {"method_index", static_cast<int>(r.method)},
+                  {"ground_truth", render::is_ground_truth(r.method)}, {"width", size.width}, {"height", size.height}, {"start", start_name},
                   {"gpu_ms", {{"median", r.result.timing.median_ms}, {"min", r.result.timing.min_ms},
                               {"max", r.result.timing.max_ms}, {"runs", r.result.timing.frame_ms}}},
                   {"mean_sdf_evaluations", r.counts.mean_evaluations},

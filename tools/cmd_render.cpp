@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-  std::string scene, methods = "sphere", size = "640x480";
+  std::string scene, methods{render::method_name(render::Method::sphere)}, size = "640x480";
   int iterations = 64, repeat = 3, tile = 512;
   std::string eye, target, up;
   double fov = 0;

@@ -22,7 +22,7 @@ namespace qtrace::cli {
 namespace {
 
 struct ViewOptions {
-  std::string scene, method = "enhanced", size = "640x480", screenshot;
+  std::string scene, method{render::method_name(render::Method::enhanced)}, size = "640x480", screenshot;
   int iterations = 64, frames = 0;
   PruneCli prune;
   std::string start = "box";

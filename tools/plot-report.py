@@ -20,18 +20,11 @@ import math
 import os
 import sys
 
-METHOD_ORDER = ["sphere", "relaxed", "enhanced", "reference", "quadric", "quadric-field"]
-# One colour per method in every plot (matplotlib's default cycle, fixed here so that a method keeps
-# its colour whichever methods a file has).
-METHOD_COLORS = {
-    "sphere": "#1f77b4",
-    "relaxed": "#ff7f0e",
-    "enhanced": "#2ca02c",
-    "reference": "#7f7f7f",
-    "quadric": "#d62728",
-    "quadric-field": "#9467bd",
-}
-EXTRA_COLORS = ["#8c564b", "#e377c2", "#bcbd22", "#17becf"]
+# One colour per method in every plot, by the method's position in qtrace's method table (the rows'
+# "method_index"), so that a method keeps its colour whichever methods a file has: matplotlib's
+# default cycle, with grey at the fourth place (the reference) and the cycle's red moved after it.
+PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+           "#bcbd22", "#17becf"]
 LINESTYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D"]
 HATCHES = [None, "//", "..", "xx"]  # the bars' counterpart of the line styles
@@ -106,8 +99,19 @@ def start_of(row):
     return start if isinstance(start, str) else None
 
 
-def method_rank(method):
-    return (METHOD_ORDER.index(method), "") if method in METHOD_ORDER else (len(METHOD_ORDER), method)
+def method_indices(rows):
+    """method -> its position in qtrace's method table (the rows' "method_index"); methods of rows
+    without one come after, in the order of their names."""
+    index = {}
+    for r in rows:
+        i = r.get("method_index")
+        if isinstance(i, int) and not isinstance(i, bool) and i >= 0:
+            index.setdefault(r["method"], i)
+    rest = sorted({r["method"] for r in rows} - set(index))
+    top = max(index.values(), default=-1)
+    for k, m in enumerate(rest):
+        index[m] = top + 1 + k
+    return index
 
 
 class Curves:
@@ -115,16 +119,14 @@ class Curves:
 
     def __init__(self, rows):
         keys = {(r["method"], prune_of(r), start_of(r)) for r in rows}
-        self.keys = sorted(keys, key=lambda k: (method_rank(k[0]), str(k[1]), str(k[2])))
+        index = method_indices(rows)
+        self.keys = sorted(keys, key=lambda k: (index[k[0]], str(k[1]), str(k[2])))
         # Suffixes only where the file varies them: a plain bench has labels like "quadric".
         self.vary_prune = len({k[1] for k in keys}) > 1
         self.vary_start = len({k[2] for k in keys}) > 1
         variants = sorted({(k[1], k[2]) for k in keys}, key=lambda v: (str(v[0]), str(v[1])))
         self.variant_index = {v: i for i, v in enumerate(variants)}
-        extra = sorted({k[0] for k in keys if k[0] not in METHOD_COLORS})
-        self.colors = dict(METHOD_COLORS)
-        for i, m in enumerate(extra):
-            self.colors[m] = EXTRA_COLORS[i % len(EXTRA_COLORS)]
+        self.colors = {m: PALETTE[i % len(PALETTE)] for m, i in index.items()}
 
     @staticmethod
     def key(row):
@@ -227,7 +229,7 @@ def by_curve(rows, curves):
 
 
 def plot_pareto(plt, folder, name, rows, curves):
-    use_surface = all(surface_error(r) is not None for r in rows if r["method"] != "reference")
+    use_surface = all(surface_error(r) is not None for r in rows if not r.get("ground_truth", False))
     err = surface_error if use_surface else depth_error
     err_label = "median surface error (pixels)" if use_surface else "mean depth error / scene size"
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -331,7 +333,7 @@ def plot_summary(plt, folder, rows, curves, names):
         t, b = number(get(row, "gpu_ms", "median")), baseline(row)
         return t / b if t is not None and b else None
 
-    use_surface = all(surface_error(r) is not None for r in at if r["method"] != "reference")
+    use_surface = all(surface_error(r) is not None for r in at if not r.get("ground_truth", False))
     err = surface_error if use_surface else depth_error
     panels = [
         (relative_time if base_method else (lambda r: number(get(r, "gpu_ms", "median"))),
