@@ -1,5 +1,6 @@
 // tools/plot-report.py on a synthetic results.json (two scenes, two methods, three iteration limits,
 // in the bench's row format): it writes every plot as SVG and PNG and a report.md that links them,
+// orders the curves by the rows' method_index (by name in older files),
 // the same bytes on a second run, and it fails with a clear message on a missing or malformed file.
 // matplotlib is a test dependency (tools/install-deps.sh): without it these tests fail, they are not skipped.
 #include <cstdio>
@@ -74,6 +75,8 @@ nlohmann::json row(const std::string& scene, const std::string& method, int limi
                       {"vs_reference", vs}};
   if (new_keys) {
     r["start"] = "box";
+    r["method_index"] = method == "sphere" ? 0 : 4;  // their places in render/methods.def
+    r["ground_truth"] = false;
     r["vs_reference"]["false_hits_in_band"] = 5;
     r["vs_reference"]["false_hits_beyond"] = 0;
     r["vs_reference"]["false_misses_in_band"] = 2;
@@ -114,6 +117,9 @@ TEST(PlotReport, WritesEveryPlotAndAReportThatLinksThem) {
     for (std::size_t at = 0; (at = report.find("\n| sphere | ", at)) != std::string::npos; ++at) ++rows;
     for (std::size_t at = 0; (at = report.find("\n| quadric | ", at)) != std::string::npos; ++at) ++rows;
     EXPECT_EQ(rows, 12u) << report;
+    // Curves and rows follow the method table where the rows say their place in it (sphere first),
+    // else the methods' names (quadric first).
+    EXPECT_EQ(report.find("\n| sphere | ") < report.find("\n| quadric | "), new_keys) << report;
     // Deterministic: a second run writes the same bytes.
     const std::string svg = read_file(dir + "/model7-pareto.svg"), png = read_file(dir + "/summary.png");
     ASSERT_EQ(run_script(dir).exit_code, 0);
