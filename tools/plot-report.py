@@ -228,6 +228,17 @@ def by_curve(rows, curves):
     return [(k, sorted(out[k], key=lambda r: r["iterations"])) for k in curves.keys if k in out]
 
 
+def figure_legend(fig, axes):
+    """One legend below the panels, from the first panel that has labelled curves, four to a row;
+    returns its number of rows."""
+    for ax in axes:
+        handles, labels = ax.get_legend_handles_labels()
+        if handles:
+            fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=8, frameon=False)
+            return math.ceil(len(labels) / 4)
+    return 0
+
+
 def plot_pareto(plt, folder, name, rows, curves):
     use_surface = all(surface_error(r) is not None for r in rows if not r.get("ground_truth", False))
     err = surface_error if use_surface else depth_error
@@ -255,12 +266,7 @@ def plot_pareto(plt, folder, name, rows, curves):
         ax.grid(True, which="both", alpha=0.3)
         if not plotted:
             ax.text(0.5, 0.5, "no data", transform=ax.transAxes, ha="center", va="center")
-    handles, labels = axes[0].get_legend_handles_labels()
-    if not handles:
-        handles, labels = axes[1].get_legend_handles_labels()
-    legend_rows = math.ceil(len(labels) / 4) if handles else 0
-    if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=8, frameon=False)
+    legend_rows = figure_legend(fig, axes)
     fig.suptitle(f"{name}: error against GPU time (points: iteration limit)", fontsize=11)
     fig.tight_layout(rect=(0, 0.01 + 0.05 * legend_rows, 1, 0.97))
     save(fig, folder, f"{name}-pareto")
@@ -366,10 +372,7 @@ def plot_summary(plt, folder, rows, curves, names):
         ax.set_xticklabels([names[s] for s in scenes])
         ax.set_ylabel(label)
         ax.grid(True, axis="y", alpha=0.3)
-    handles, labels = axes[0].get_legend_handles_labels()
-    legend_rows = math.ceil(len(labels) / 4) if handles else 0
-    if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=8, frameon=False)
+    legend_rows = figure_legend(fig, axes)
     fig.suptitle(f"all scenes at {limit} iterations", fontsize=11)
     fig.tight_layout(rect=(0, 0.005 + 0.03 * legend_rows, 1, 0.98))
     save(fig, folder, "summary")

@@ -20,11 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // 24 primitives (above the default --prune-min of 20) in a loose 4 x 3 x 2 lattice, mixed kinds.
 std::string lattice_scene() {
   std::string children;
@@ -63,10 +58,10 @@ void expect_identical_outputs(const std::string& scene, const std::vector<std::s
     for (const char* output : {"c-%.png", "d-%.exr", "n-%.exr", "a-%.exr"}) {
       std::string name = output;
       name.replace(name.find('%'), 1, info.name);
-      const std::string first = read_bytes(fs::path(runs[0].folder) / name);
+      const std::string first = test::read_file(fs::path(runs[0].folder) / name);
       ASSERT_FALSE(first.empty()) << name;
       for (std::size_t i = 1; i < runs.size(); ++i) {
-        EXPECT_TRUE(read_bytes(fs::path(runs[i].folder) / name) == first)
+        EXPECT_TRUE(test::read_file(fs::path(runs[i].folder) / name) == first)
             << tag << ": " << name << " differs between run 1 (tile " << runs[0].tile << ") and run " << i + 1
             << " (tile " << runs[i].tile << ")";
         ++compared;

@@ -22,4 +22,7 @@ int spawn_qtrace(const std::vector<std::string>& args, const std::vector<std::st
 // A fresh empty folder under the system temp folder, for test outputs.
 std::string temp_dir(const std::string& tag);
 
+// The bytes of a file (empty when it cannot be read).
+std::string read_file(const std::string& path);
+
 }  // namespace qtrace::test

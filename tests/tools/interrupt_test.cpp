@@ -22,13 +22,6 @@ using namespace std::chrono_literals;
 
 const std::string kScene = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "spheres.json").string();
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A field build of about half a minute on lavapipe (34x64x34 points, 8000 rays each), so that the
 // signal arrives during it.
 std::vector<std::string> long_field(std::vector<std::string> args) {
@@ -79,7 +72,7 @@ TEST(Interrupt, CtrlCDuringAFieldBuildExits130AndLeavesTheOldOutputs) {
   const int status = wait_for(pid, 60s);
   ASSERT_TRUE(WIFEXITED(status)) << "status " << status;
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  EXPECT_EQ(read(dir / "c.png"), "the previous image");
+  EXPECT_EQ(test::read_file(dir / "c.png"), "the previous image");
   EXPECT_EQ(entries(dir), std::vector<std::string>{"c.png"});  // no new output, no temporary
 }
 

@@ -26,13 +26,6 @@ const std::string kScene = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "spher
 const std::vector<std::string> kOutputs = {"c.png", "d.exr", "s.json"};
 const std::regex kTemporary(R"(\.qtrace-tmp-[0-9]+-[0-9a-f]{16})");
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> render_args(const fs::path& dir, const std::string& eye) {
   return {"render", kScene, "--size", "48x32", "--repeat", "1", "--eye", eye, "-o", (dir / "c.png").string(),
           "--depth", (dir / "d.exr").string(), "--stats", (dir / "s.json").string()};
@@ -77,7 +70,7 @@ TEST(OutputCrash, KilledBetweenStagingAndRenamingLeavesTheOldOutputs) {
   auto first = run_qtrace(render_args(dir, "3,2,4"));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   std::vector<std::string> old;
-  for (const std::string& o : kOutputs) old.push_back(read(dir / o));
+  for (const std::string& o : kOutputs) old.push_back(test::read_file(dir / o));
 
   // Every output of the new render is staged, then qtrace sleeps before its first rename.
   const int pid = test::spawn_qtrace(render_args(dir, "-3,2,4"), {"QTRACE_TEST_PAUSE_BEFORE_COMMIT_MS=600000"});
@@ -92,7 +85,7 @@ TEST(OutputCrash, KilledBetweenStagingAndRenamingLeavesTheOldOutputs) {
   ASSERT_TRUE(staged) << "qtrace never staged its outputs";
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
 
-  for (std::size_t i = 0; i < kOutputs.size(); ++i) EXPECT_EQ(read(dir / kOutputs[i]), old[i]) << kOutputs[i];
+  for (std::size_t i = 0; i < kOutputs.size(); ++i) EXPECT_EQ(test::read_file(dir / kOutputs[i]), old[i]) << kOutputs[i];
   Leftovers l = leftovers(dir);
   EXPECT_TRUE(l.unexpected.empty()) << l.unexpected.front();
   EXPECT_EQ(l.temporaries.size(), 1u);  // the killed process's private folder, of the documented pattern
@@ -104,7 +97,7 @@ TEST(OutputCrash, KilledBetweenStagingAndRenamingLeavesTheOldOutputs) {
   EXPECT_TRUE(l.unexpected.empty());
   EXPECT_TRUE(l.temporaries.empty());
   expect_complete(dir);
-  EXPECT_NE(read(dir / "c.png"), old[0]);  // the new view
+  EXPECT_NE(test::read_file(dir / "c.png"), old[0]);  // the new view
 }
 
 TEST(OutputCrash, KilledAtAnyMomentLeavesOldOrCompleteOutputs) {

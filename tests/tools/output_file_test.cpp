@@ -24,12 +24,6 @@ namespace qtrace {
 namespace {
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // Entries of dir whose name holds the temporary marker.
@@ -71,9 +65,9 @@ TEST(OutputFile, StagedOutputsAreWrittenFirstAndRenamedTogether) {
     io::write_text_file(out, a / "two.txt", "new two");
     io::write_text_file(out, b / "three.txt", "new three");
     // Staged, not committed: the outputs are as they were, the temporaries are private folders.
-    EXPECT_EQ(read(a / "one.txt"), "old one");
+    EXPECT_EQ(test::read_file(a / "one.txt"), "old one");
     EXPECT_FALSE(fs::exists(a / "two.txt"));
-    EXPECT_EQ(read(b / "three.txt"), "old three");
+    EXPECT_EQ(test::read_file(b / "three.txt"), "old three");
     for (const fs::path& dir : {a, b}) {
       const auto t = temporaries(dir);
       ASSERT_EQ(t.size(), 1u) << dir;
@@ -82,9 +76,9 @@ TEST(OutputFile, StagedOutputsAreWrittenFirstAndRenamedTogether) {
     }
     out.commit();
   }
-  EXPECT_EQ(read(a / "one.txt"), "new one");
-  EXPECT_EQ(read(a / "two.txt"), "new two");
-  EXPECT_EQ(read(b / "three.txt"), "new three");
+  EXPECT_EQ(test::read_file(a / "one.txt"), "new one");
+  EXPECT_EQ(test::read_file(a / "two.txt"), "new two");
+  EXPECT_EQ(test::read_file(b / "three.txt"), "new three");
   EXPECT_TRUE(temporaries(a).empty());
   EXPECT_TRUE(temporaries(b).empty());
   EXPECT_EQ(file_mode(a / "two.txt") & 0777, 0644u);  // 0644 less the umask
@@ -109,7 +103,7 @@ TEST(OutputFile, AFailedWriteLeavesEveryOutputAsItWas) {
         out.commit();
       },
       io::OutputError);
-  EXPECT_EQ(read(dir / "one.txt"), "old one");
+  EXPECT_EQ(test::read_file(dir / "one.txt"), "old one");
   EXPECT_FALSE(fs::exists(dir / "two.txt"));
   EXPECT_FALSE(fs::exists(dir / "three.txt"));
   EXPECT_TRUE(temporaries(dir).empty());
@@ -137,7 +131,7 @@ TEST(OutputFile, ACommitThatFailsMidwayRestoresTheOldFiles) {
       EXPECT_NE(std::string(e.what()).find("no output was changed"), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(read(a / "one.txt"), "old one");
+  EXPECT_EQ(test::read_file(a / "one.txt"), "old one");
   EXPECT_TRUE(temporaries(a).empty());
   fs::remove(a / "link");
   // A folder put where an output goes after staging: refused before any rename.
@@ -148,7 +142,7 @@ TEST(OutputFile, ACommitThatFailsMidwayRestoresTheOldFiles) {
     fs::create_directory(a / "dir.txt");
     EXPECT_THROW(out.commit(), io::OutputError);
   }
-  EXPECT_EQ(read(a / "one.txt"), "old one");
+  EXPECT_EQ(test::read_file(a / "one.txt"), "old one");
   EXPECT_TRUE(fs::is_directory(a / "dir.txt"));
   EXPECT_TRUE(temporaries(a).empty());
 }
@@ -177,9 +171,9 @@ TEST(OutputFile, SymlinksPlantedAtEveryTemporaryNameAreNeverFollowed) {
     fs::create_symlink(k % 2 ? victims / "victim.txt" : victims / "victim-dir", dir / names[k]);
   }
   io::write_text_file(dir / "out.txt", "output");
-  EXPECT_EQ(read(dir / "out.txt"), "output");
+  EXPECT_EQ(test::read_file(dir / "out.txt"), "output");
   EXPECT_FALSE(fs::is_symlink(dir / "out.txt"));
-  EXPECT_EQ(read(victims / "victim.txt"), "precious");
+  EXPECT_EQ(test::read_file(victims / "victim.txt"), "precious");
   EXPECT_TRUE(fs::is_empty(victims / "victim-dir"));
   // All of them taken: no output, and still nothing written through a link.
   fs::create_symlink(victims / "victim.txt", dir / names.back());
@@ -190,7 +184,7 @@ TEST(OutputFile, SymlinksPlantedAtEveryTemporaryNameAreNeverFollowed) {
     EXPECT_NE(std::string(e.what()).find("16 random names were all taken"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir / "out2.txt"));
-  EXPECT_EQ(read(victims / "victim.txt"), "precious");
+  EXPECT_EQ(test::read_file(victims / "victim.txt"), "precious");
   EXPECT_TRUE(fs::is_empty(victims / "victim-dir"));
   // The planted links are not qtrace's: the stale-temporary rule leaves them alone too.
   io::check_output_path(dir / "out.txt");
@@ -252,7 +246,7 @@ TEST(OutputFile, StaleTemporariesAreRemovedByTheDocumentedRuleOnly) {
   EXPECT_FALSE(fs::exists(old));
   for (const fs::path& kept : {live, locked, near_miss1, near_miss2, near_miss3, file}) EXPECT_TRUE(fs::exists(kept)) << kept;
   EXPECT_TRUE(fs::is_symlink(link));
-  EXPECT_EQ(read(victims / "victim.txt"), "precious");
+  EXPECT_EQ(test::read_file(victims / "victim.txt"), "precious");
   ::close(lock);
 }
 

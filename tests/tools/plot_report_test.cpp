@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 
 const std::string kScript = std::string(QTRACE_TEST_SOURCE_DIR) + "/tools/plot-report.py";
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 struct Run {
   int exit_code = -1;
   std::string output;
@@ -103,7 +98,7 @@ TEST(PlotReport, WritesEveryPlotAndAReportThatLinksThem) {
     write_results(dir, new_keys);
     const auto r = run_script(dir);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const std::string report = read_file(dir + "/report.md");
+    const std::string report = test::read_file(dir + "/report.md");
     EXPECT_NE(report.find("llvmpipe (LLVM 15.0.6, 256 bits)"), std::string::npos) << report;
     std::vector<std::string> plots = {"summary"};
     for (const char* scene : {"model0", "model7"})
@@ -121,11 +116,11 @@ TEST(PlotReport, WritesEveryPlotAndAReportThatLinksThem) {
     // else the methods' names (quadric first).
     EXPECT_EQ(report.find("\n| sphere | ") < report.find("\n| quadric | "), new_keys) << report;
     // Deterministic: a second run writes the same bytes.
-    const std::string svg = read_file(dir + "/model7-pareto.svg"), png = read_file(dir + "/summary.png");
+    const std::string svg = test::read_file(dir + "/model7-pareto.svg"), png = test::read_file(dir + "/summary.png");
     ASSERT_EQ(run_script(dir).exit_code, 0);
-    EXPECT_EQ(read_file(dir + "/model7-pareto.svg"), svg);
-    EXPECT_EQ(read_file(dir + "/summary.png"), png);
-    EXPECT_EQ(read_file(dir + "/report.md"), report);
+    EXPECT_EQ(test::read_file(dir + "/model7-pareto.svg"), svg);
+    EXPECT_EQ(test::read_file(dir + "/summary.png"), png);
+    EXPECT_EQ(test::read_file(dir + "/report.md"), report);
   }
 }
 

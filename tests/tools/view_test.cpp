@@ -15,11 +15,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 const std::string kScene = (fs::path(QTRACE_TEST_SOURCE_DIR) / "scenes" / "demo.json").string();
 
 TEST(View, ScreenshotUnderXvfbEqualsTheRenderedImage) {
@@ -31,7 +26,7 @@ TEST(View, ScreenshotUnderXvfbEqualsTheRenderedImage) {
   ASSERT_EQ(v.exit_code, 0) << v.output;
   auto r = run_qtrace({"render", kScene, "--method", "enhanced", "--size", "96x72", "-o", dir + "/render.png"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto a = read_file(dir + "/view.png"), b = read_file(dir + "/render.png");
+  const auto a = test::read_file(dir + "/view.png"), b = test::read_file(dir + "/render.png");
   EXPECT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "the window's last frame differs from qtrace render's image";
 }
