@@ -191,13 +191,14 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   TapeLayout& L = tape.layout;
 
   // What the whole expression needs (every tree is part of it).
-  bool affine = false, scaled = false;
+  bool affine = false, scaled = false, negated = false;
   for (const ExprNode& n : e.nodes) {
     if (n.op == ExprOp::leaf) {
       const NodeKind k = s.nodes[static_cast<std::size_t>(n.source)].kind;
       if (std::find(L.kinds.begin(), L.kinds.end(), k) == L.kinds.end()) L.kinds.push_back(k);
       affine = affine || !n.translation;
       scaled = scaled || std::abs(n.scale) != 1.0;
+      negated = negated || n.scale < 0.0;
     } else {
       L.smooth = L.smooth || !hard(n.op);
     }
@@ -205,6 +206,9 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   std::sort(L.kinds.begin(), L.kinds.end());
   L.flat_min = e.nodes.front().op == ExprOp::leaf ||
                (e.nodes.front().op == ExprOp::min && e.nodes.size() == e.nodes.front().children.size() + 1);
+  // A union of spheres (particles, lattices, molecules: a common large scene) needs no control word,
+  // scale or parameters beyond the radius: each leaf is one texel, halving the interpreter's fetches.
+  L.spheres = L.flat_min && !affine && !scaled && !negated && L.kinds == std::vector<NodeKind>{NodeKind::sphere};
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
 
   // The programs of the trees the cells use (all of them, or only the full one), one after the other.
@@ -226,7 +230,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
     throw std::length_error(fmt::format("tape: a pruned tree needs {} stack slots, more than the {} the interpreter has",
                                         L.stack, kMaxStack));
   L.texel2 = L.smooth || scaled;
-  int next = L.texel2 ? 3 : 2;
+  int next = L.spheres ? 1 : L.texel2 ? 3 : 2;
   if (affine) L.linear_texel = next, next += 3;
   if (L.smooth && L.merges > 2) L.k_texel = next++;
   if (!s.root().uniform_color) L.color_texel = next++;
@@ -264,8 +268,13 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
       }
       auto k = [&](int j) { return j < ins.merge_count ? bits(e.nodes[static_cast<std::size_t>(ins.merges[j])].k) : 0u; };
       const glm::dvec3 o = leaf ? leaf->offset : glm::dvec3(0.0);
-      texel(ctrl, bits(o.x), bits(o.y), bits(o.z));
-      texel(bits(kp.p[0]), bits(kp.p[1]), bits(kp.p[2]), bits(bias));
+      if (L.spheres) {
+        // (|p + o| - r) + bias = |p + o| - (r - bias)
+        texel(bits(o.x), bits(o.y), bits(o.z), bits(kp.p[0] - bias));
+      } else {
+        texel(ctrl, bits(o.x), bits(o.y), bits(o.z));
+        texel(bits(kp.p[0]), bits(kp.p[1]), bits(kp.p[2]), bits(bias));
+      }
       if (L.texel2) texel(leaf ? bits(leaf->scale) : 0u, 0u, k(0), k(1));
       if (L.linear_texel >= 0) {
         const glm::dmat3 m = leaf ? leaf->linear : glm::dmat3(1.0);
@@ -299,7 +308,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   out += fmt::format("#define QT_TAPE_K_TEXEL {}\n#define QT_TAPE_COLOR_TEXEL {}\n", L.k_texel, L.color_texel);
   out += fmt::format("#define QT_TAPE_STACK {}\n#define QT_TAPE_SMOOTH {}\n#define QT_TAPE_MERGE_ONLY {}\n", L.stack,
                      L.smooth ? 1 : 0, merge_only ? 1 : 0);
-  out += fmt::format("#define QT_TAPE_FLAT_MIN {}\n", L.flat_min ? 1 : 0);
+  out += fmt::format("#define QT_TAPE_FLAT_MIN {}\n#define QT_TAPE_SPHERES {}\n", L.flat_min ? 1 : 0, L.spheres ? 1 : 0);
   out += stack_macros(L);
   for (std::size_t i = 0; i < L.kinds.size(); ++i)
     out += fmt::format("#define QT_TAPE_KIND_{} {}u\n", upper(keyword(L.kinds[i])), i + 1);

@@ -22,6 +22,7 @@ struct TapeLayout {
   int merges = 0;          // merge steps per instruction (the most any leaf needs, at most QT_TAPE_MAX_MERGES)
   bool smooth = false;     // smin / smax merges occur
   bool flat_min = false;   // the expression is one min over leaves (every tree then is too)
+  bool spheres = false;    // a flat min of translated, unscaled spheres: one texel per instruction
   std::vector<NodeKind> kinds;  // the leaf kinds that occur; kind code = index + 1
 };
 

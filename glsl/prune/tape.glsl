@@ -90,6 +90,11 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
     QT_TAPE_COLOR_DECLARE
     int base = int(entry.x);
     for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
+#if QT_TAPE_SPHERES
+        // A union of spheres: the offset and the radius less the bias, in one texel.
+        vec4 sphere = uintBitsToFloat(texelFetch(qt_scene_tape, base));
+        float leaf = sd_sphere(p + sphere.xyz, sphere.w);
+#else
         uvec4 t0 = texelFetch(qt_scene_tape, base);
         uvec4 t1 = texelFetch(qt_scene_tape, base + 1);
         uint ctrl = t0.x;
@@ -112,6 +117,7 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
 #endif
         vec4 prm = vec4(uintBitsToFloat(t1.xyz), 0.0);
         float leaf = scale * qt_tape_leaf(kind, (ctrl >> QT_TAPE_AXIS_SHIFT) & 3u, q, prm) + uintBitsToFloat(t1.w);
+#endif
 #if QT_TAPE_FLAT_MIN
         // The scene is one min over leaves: every instruction merges its leaf with min (the colour is
         // the first minimum's).

@@ -15,6 +15,9 @@
 // (op of step j in bits QT_TAPE_OPS + 2j). A tree is the post-order of its pruned expression, so one
 // tree leaves exactly its value on the stack.
 //
+// A scene that is one min over translated, unscaled spheres (QT_TAPE_SPHERES) has one texel per leaf:
+// xyz offset, w radius less the bias (float bits), then the colour texel if the scene has colours.
+// Every other scene:
 // Texel 0: x control word (below), yzw offset (float bits)
 // Texel 1: xyz parameters 0-2, w bias (float bits)
 // Texel 2 (QT_TAPE_TEXEL2, scenes with scaled leaves or smooth operators): x scale, y unused,

@@ -149,6 +149,19 @@ float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3
   std::vector<glm::vec3> col;
   for (std::uint32_t i = 0; i < cell[1]; ++i) {
     const std::uint32_t* t = &tape.texels[(static_cast<std::size_t>(cell[0]) + i * static_cast<std::size_t>(L.stride)) * 4];
+    const glm::vec3 leaf_color = L.color_texel >= 0 ? glm::vec3(f32(t[4 * L.color_texel]), f32(t[4 * L.color_texel + 1]),
+                                                                f32(t[4 * L.color_texel + 2]))
+                                                    : glm::vec3(0.0f);
+    if (L.spheres) {
+      // One texel: offset, radius less the bias; the scene is one min (the colour: the first minimum's).
+      const glm::vec3 q = p + glm::vec3(f32(t[0]), f32(t[1]), f32(t[2]));
+      const float v = float(scene::cpu::sd_sphere(glm::dvec3(q), f32(t[3])));
+      if (stack.empty() || v < stack.back()) {
+        stack.assign(1, v);
+        col.assign(1, leaf_color);
+      }
+      continue;
+    }
     const std::uint32_t ctrl = t[0];
     const std::uint32_t kind = ctrl & QT_TAPE_KIND_MASK;
     if (kind != 0) {
@@ -179,9 +192,7 @@ float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3
       const float v = float(scale * d + f32(t[7]));
       stack.push_back(v);
       sel.push_back(v);
-      col.push_back(L.color_texel >= 0 ? glm::vec3(f32(t[4 * L.color_texel]), f32(t[4 * L.color_texel + 1]),
-                                                   f32(t[4 * L.color_texel + 2]))
-                                       : glm::vec3(0.0f));
+      col.push_back(leaf_color);
     }
     const std::uint32_t merges = (ctrl >> QT_TAPE_MERGES_SHIFT) & 7u;
     for (std::uint32_t j = 0; j < merges; ++j) {
@@ -225,7 +236,7 @@ TEST(Prune, TapesEncodeThePrunedTrees) {
       for (const auto& p : random_points(sc, 4'000, 5)) {
         const int cell = pruned.grid().cell_of(p);
         const int entry = unpruned || cell < 0 ? pruned.grid().cells() : cell;
-        glm::vec3 c;
+        glm::vec3 c(0.0f);
         const float v = run_tape(tape, entry, glm::vec3(p), &c);
         glm::dvec3 want_color;
         const double want = pruned.sdf_and_color(glm::dvec3(glm::vec3(p)), &want_color);
@@ -243,6 +254,28 @@ TEST(Prune, TapesEncodeThePrunedTrees) {
       }
     }
   }
+}
+
+// A union of translated spheres packs each leaf into one texel; anything else keeps the general
+// layout (a scaled, rotated or non-sphere leaf, or an operator other than one min).
+TEST(Prune, OnlyAUnionOfPlainSpheresUsesTheOneTexelLayout) {
+  auto layout = [](const std::string& json) {
+    const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene":1,"root":)" + json + "}", "layout.json");
+    return scene::make_tape(scene::PrunedScene(sc, {8, 0.125})).layout;
+  };
+  const std::string a = R"({"type":"sphere","r":1})";
+  const std::string b = R"({"type":"translate","v":[2.5,0,0],"children":[{"type":"sphere","r":0.5}]})";
+  const scene::TapeLayout spheres = layout(R"({"type":"union","children":[)" + a + "," + b + "]}");
+  EXPECT_TRUE(spheres.spheres);
+  EXPECT_EQ(spheres.stride, 1);
+  EXPECT_TRUE(layout(a).spheres);
+  EXPECT_TRUE(layout(R"({"type":"offset","r":0.1,"children":[)" + a + "]}").spheres);  // a bias only
+  EXPECT_FALSE(layout(R"({"type":"union","children":[)" + a + R"(,{"type":"box","size":[1,1,1]}]})").spheres);
+  EXPECT_FALSE(layout(R"({"type":"difference","children":[)" + a + "," + b + "]}").spheres);
+  EXPECT_FALSE(layout(R"({"type":"scale","s":2,"children":[)" + a + "]}").spheres);
+  EXPECT_FALSE(layout(R"({"type":"rotate","axis":[0,0,1],"deg":30,"children":[)" + b + "]}").spheres);
+  EXPECT_FALSE(layout(R"({"type":"smooth_union","k":0.2,"children":[)" + a + "," + b + "]}").spheres);
+  EXPECT_TRUE(layout(R"({"type":"union","children":[{"type":"sphere","r":1,"color":[1,0,0]},)" + b + "]}").spheres);  // colours
 }
 
 }  // namespace
