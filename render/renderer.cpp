@@ -61,6 +61,7 @@ struct Renderer::Impl {
   std::unique_ptr<SceneBuffers> buffers;  // tape evaluations
   std::unique_ptr<engine::ComputePipeline> pipeline;
   std::unique_ptr<engine::Image> color, aov, normal, leaves;
+  std::unique_ptr<engine::TimestampQueries> timestamps;  // one query pair per tile, made at the first frame
 
   Impl(const engine::Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
       : ctx(c), settings(rs), scene(s) {
@@ -187,16 +188,27 @@ struct Renderer::Impl {
       }
   }
 
-  RenderResult render() {
-    const std::uint32_t T = settings.tile;
-    const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
-    engine::TimestampQueries stamps(ctx, 2 * tiles_x * tiles_y);
+  engine::TimestampQueries& stamps() {
+    if (!timestamps) {
+      const std::uint32_t T = settings.tile;
+      const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
+      timestamps = std::make_unique<engine::TimestampQueries>(ctx, 2 * tiles_x * tiles_y);
+    }
+    return *timestamps;
+  }
+
+  // The warm-up frame writes every output (lavapipe JITs the pipeline here); the timed frames then
+  // trace only, so the times compare methods and not shading. The AOV image they write is identical
+  // to the warm-up's (the trace does not depend on the flags).
+  void warm_up() {
     timing.frame_ms.clear();
-    // The warm-up frame writes every output (lavapipe JITs the pipeline here); the timed frames
-    // then trace only, so the times compare methods and not shading. The AOV image they write is
-    // identical to the warm-up's (the trace does not depend on the flags).
-    timing.first_dispatch_ms = frame(stamps, true);
-    for (int i = 0; i < std::max(settings.repeat, 1); ++i) timing.frame_ms.push_back(frame(stamps, false));
+    timing.first_dispatch_ms = frame(stamps(), true);
+  }
+
+  void timed_frame() { timing.frame_ms.push_back(frame(stamps(), false)); }
+
+  RenderResult result() {
+    if (timing.frame_ms.empty()) throw std::logic_error("render: no timed frame");
     timing.median_ms = median(timing.frame_ms);
     timing.min_ms = *std::min_element(timing.frame_ms.begin(), timing.frame_ms.end());
     timing.max_ms = *std::max_element(timing.frame_ms.begin(), timing.frame_ms.end());
@@ -226,7 +238,14 @@ Renderer::Renderer(const engine::Context& ctx, const SceneShader& scene, const R
 }
 Renderer::~Renderer() = default;
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
-RenderResult Renderer::render() { return impl_->render(); }
+void Renderer::warm_up() { impl_->warm_up(); }
+void Renderer::timed_frame() { impl_->timed_frame(); }
+RenderResult Renderer::result() { return impl_->result(); }
+RenderResult Renderer::render() {
+  impl_->warm_up();
+  for (int i = 0; i < std::max(impl_->settings.repeat, 1); ++i) impl_->timed_frame();
+  return impl_->result();
+}
 
 void Renderer::show(engine::Window& window, const scene::Camera& camera) {
   impl_->settings.camera = camera;

@@ -62,6 +62,14 @@ class Renderer {
   // One warm-up frame that writes every output, then `repeat` timed frames that trace only.
   RenderResult render();
 
+  // The steps of render(), for a caller that interleaves the timed frames of several renderers, so
+  // that a slow spell of the device is spread over all of them (qtrace bench): warm_up() first, then
+  // any number of timed_frame()s, then result() (the timing of those frames and the warm-up's
+  // outputs).
+  void warm_up();
+  void timed_frame();
+  RenderResult result();
+
   // Interactive use (qtrace view): renders one shaded frame with `camera` and shows it in the
   // window. No readback, no timing.
   void show(engine::Window& window, const scene::Camera& camera);

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -131,35 +133,67 @@ int run_bench(const BenchOptions& o) {
     s.repeat = o.repeat;
     progress.finish();
     std::fprintf(stderr, "%s: ground truth rendered (%.1f ms)\n", o.scenes[si].c_str(), truth.timing.median_ms);
-    for (bool prune : prune_modes) {
-      s.prune = prune;
-      std::shared_ptr<const render::QuadricField> field;
-      for (bool from_camera : start_modes) {
-        s.from_camera = from_camera;
-        for (int limit : limits) {
-          const std::size_t first = rows.size();
+    // The rows of one iteration limit and start (every pruning mode and method) are timed together:
+    // each gets its warm-up frame, then the timed frames go round the rows, so that a slow spell of
+    // the device (another process, the host of a virtual machine) is spread over all of them
+    // instead of slowing one row. The rows are output in the order prune, start, limit, method.
+    std::shared_ptr<const render::QuadricField> fields[2];  // per pruning mode, built when first needed
+    const std::size_t scene_first = rows.size();
+    for (bool from_camera : start_modes) {
+      s.from_camera = from_camera;
+      for (int limit : limits) {
+        s.max_iterations = std::uint32_t(limit);
+        struct Pending {
+          Row row;
+          std::unique_ptr<render::Renderer> renderer;
+        };
+        std::vector<Pending> group;
+        for (bool prune : prune_modes) {
+          s.prune = prune;
           for (auto m : methods) {
             s.method = m;
-            s.max_iterations = std::uint32_t(limit);
             check_interrupted();
             const std::string where = fmt::format("{} | prune {} | start {} | {} | {} it", name, prune ? "on" : "off",
                                                   from_camera ? "camera" : "box", render::method_name(m), limit);
-            progress.update(fmt::format("{} | {}/{} rows | {}", where, rows.size(), total,
+            progress.update(fmt::format("{} | warm-up | {}/{} rows | {}", where, rows.size() + group.size(), total,
                                         Progress::format_seconds(progress.elapsed_s())));
+            auto& field = fields[prune ? 1 : 0];
             if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s, field_progress(progress, where));
-            auto result = render::Renderer(*ctx, *shader, s, render::uses_field(m) ? field : nullptr).render();
-            Row row{si, prune, from_camera, m, limit, std::move(result), {}, {}};
-            row.counts = render::count_rays(row.result.images, sc.primitive_count);
-            row.accuracy = render::compare_to_truth(row.result.images, truth.images, &geometry);
-            rows.push_back(std::move(row));
+            auto renderer = std::make_unique<render::Renderer>(*ctx, *shader, s, render::uses_field(m) ? field : nullptr);
+            renderer->warm_up();
+            group.push_back({Row{si, prune, from_camera, m, limit, {}, {}, {}}, std::move(renderer)});
           }
-          for (std::size_t i = first; i < rows.size(); ++i)
-            for (std::size_t j = first; j < rows.size(); ++j)
-              if (rows[j].method == render::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
-                rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
+        }
+        for (int round = 0; round < std::max(o.repeat, 1); ++round) {
+          check_interrupted();
+          progress.update(fmt::format("{} | start {} | {} it | timed frame {}/{} of {} rows | {}", name,
+                                      from_camera ? "camera" : "box", limit, round + 1, std::max(o.repeat, 1),
+                                      group.size(), Progress::format_seconds(progress.elapsed_s())));
+          for (auto& g : group) g.renderer->timed_frame();
+        }
+        for (auto& g : group) {
+          g.row.result = g.renderer->result();
+          g.renderer.reset();
+          g.row.counts = render::count_rays(g.row.result.images, sc.primitive_count);
+          g.row.accuracy = render::compare_to_truth(g.row.result.images, truth.images, &geometry);
+          rows.push_back(std::move(g.row));
         }
       }
     }
+    // Back to the output order: pruning mode, then start, limit and method as given.
+    auto position = [](const auto& list, const auto& value) {
+      return std::find(list.begin(), list.end(), value) - list.begin();
+    };
+    std::stable_sort(rows.begin() + static_cast<std::ptrdiff_t>(scene_first), rows.end(), [&](const Row& a, const Row& b) {
+      return std::tuple(position(prune_modes, a.prune), position(start_modes, a.from_camera),
+                        position(limits, a.iterations)) <
+             std::tuple(position(prune_modes, b.prune), position(start_modes, b.from_camera),
+                        position(limits, b.iterations));
+    });
+    for (std::size_t i = scene_first; i < rows.size(); ++i)
+      for (std::size_t j = scene_first; j < rows.size(); ++j)
+        if (same_run(rows[i], rows[j]) && rows[j].method == render::Method::sphere && rows[j].accuracy.sum_depth_error > 0)
+          rows[i].rel_error_vs_sphere = rows[i].accuracy.sum_depth_error / rows[j].accuracy.sum_depth_error;
   }
   progress.finish();
 

@@ -309,6 +309,31 @@ TEST(BenchCli, RowsForEveryMethodAndLimitWithAccuracy) {
   EXPECT_GT(at(4, "sphere")["unconverged"].get<int>(), 0);  // 4 iterations cannot converge everywhere
 }
 
+// The timed frames of a group of rows go round the rows (docs/getting-started.md, "How the frames
+// are timed"); the rows still come out in the order pruning mode, start, limit (as given), method,
+// each with its own --repeat frames.
+TEST(BenchCli, RowsKeepTheirOrderWhenTheirFramesAreInterleaved) {
+  const auto dir = test::temp_dir("bench-order");
+  auto r = run_qtrace({"bench", kScenes + "/spheres.json", "--methods", "relaxed,sphere", "--iterations", "8,4",
+                       "--prune", "off,on", "--size", "32x24", "--repeat", "3", "--json", dir + "/b.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir + "/b.json");
+  const auto rows = nlohmann::json::parse(in);
+  ASSERT_EQ(rows.size(), 8u);
+  std::size_t i = 0;
+  for (const char* prune : {"off", "on"})
+    for (int limit : {8, 4})
+      for (const char* method : {"relaxed", "sphere"}) {
+        SCOPED_TRACE(i);
+        const auto& row = rows[i++];
+        EXPECT_EQ(row["prune"]["requested"].get<bool>(), std::string(prune) == "on");
+        EXPECT_EQ(row["iterations"].get<int>(), limit);
+        EXPECT_EQ(row["method"].get<std::string>(), method);
+        EXPECT_EQ(row["gpu_ms"]["runs"].size(), 3u);
+        EXPECT_EQ(row["start"].get<std::string>(), "box");
+      }
+}
+
 TEST(BenchCli, ReportMeasuresBothStartsAndClassifiesEveryDifference) {
   const auto dir = test::temp_dir("bench-report");
   auto r = run_qtrace({"bench", kScenes + "/spheres.json", "--methods", "sphere,quadric", "--iterations", "8,32",
