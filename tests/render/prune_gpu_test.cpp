@@ -17,7 +17,19 @@
 namespace qtrace {
 namespace {
 
-class PruneGpu : public test::GpuTest {};
+class PruneGpu : public test::GpuTest {
+ protected:
+  struct OffAndOn {
+    render::RenderResult off, on;
+  };
+  // The same render with pruning off, then on.
+  OffAndOn render_off_and_on(const render::SceneShader& shader, render::RenderSettings s) {
+    s.prune = false;
+    render::RenderResult off = render::Renderer(ctx(), shader, s).render();
+    s.prune = true;
+    return {std::move(off), render::Renderer(ctx(), shader, s).render()};
+  }
+};
 
 render::SceneShader forced_prune(const scene::Scene& sc, int resolution = render::kDefaultPruneResolution) {
   render::PruneOptions o;
@@ -137,10 +149,7 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
     const auto truth = render::Renderer(ctx(), shader, s).render();
     for (auto method : {render::Method::sphere, render::Method::enhanced}) {
       s.method = method;
-      s.prune = false;
-      const auto off = render::Renderer(ctx(), shader, s).render();
-      s.prune = true;
-      const auto on = render::Renderer(ctx(), shader, s).render();
+      const auto [off, on] = render_off_and_on(shader, s);
       ASSERT_EQ(off.eval, render::SceneEval::inline_glsl);
       ASSERT_EQ(on.eval, render::SceneEval::pruned);
       const Agreement g = agreement(off.images, on.images);
@@ -160,6 +169,7 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
       if (method != render::Method::sphere) continue;
       // The other candidate, guarded inline code, gives the unpruned image exactly: it computes the
       // same expressions, with neutral operands where the cell's mask says a subtree is not needed.
+      s.prune = true;
       s.prune_mode = render::PruneMode::guards;
       const auto guarded = render::Renderer(ctx(), shader, s).render();
       s.prune_mode = render::PruneMode::tape;
@@ -185,10 +195,7 @@ TEST_F(PruneGpu, RendersFromTheCameraAgreeWithAndWithoutPruning) {
     for (auto method : {render::Method::sphere, render::Method::enhanced}) {
       SCOPED_TRACE(std::string(render::method_name(method)));
       s.method = method;
-      s.prune = false;
-      const auto off = render::Renderer(ctx(), shader, s).render();
-      s.prune = true;
-      const auto on = render::Renderer(ctx(), shader, s).render();
+      const auto [off, on] = render_off_and_on(shader, s);
       ASSERT_EQ(on.eval, render::SceneEval::pruned);
       const Agreement g = agreement(off.images, on.images);
       EXPECT_GT(g.both_hit, int(W * H / 20));
