@@ -14,7 +14,8 @@ namespace qtrace::engine {
 SpecConstant spec_float(std::uint32_t id, float value) { return {id, std::bit_cast<std::uint32_t>(value)}; }
 SpecConstant spec_uint(std::uint32_t id, std::uint32_t value) { return {id, value}; }
 
-ComputePipeline::ComputePipeline(const Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc)
+ComputePipeline::ComputePipeline(const Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc,
+                                 const PipelineVariants& variants)
     : ctx_(&ctx), desc_(desc) {
   const auto& dev = ctx.device();
   module_ = vk::raii::ShaderModule(dev, vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
@@ -32,18 +33,25 @@ ComputePipeline::ComputePipeline(const Context& ctx, std::span<const std::uint32
   if (desc.push_constant_size > 0) layout_info.setPushConstantRanges(range);
   layout_ = vk::raii::PipelineLayout(dev, layout_info);
 
-  std::vector<vk::SpecializationMapEntry> entries;
-  std::vector<std::uint32_t> values;
-  for (const auto& s : desc.spec_constants) {
-    entries.emplace_back(s.id, static_cast<std::uint32_t>(values.size() * 4), 4);
-    values.push_back(s.bits);
+  std::vector<std::vector<SpecConstant>> specializations{desc.spec_constants};
+  for (const auto& v : variants) {
+    specializations.push_back(desc.spec_constants);
+    specializations.back().insert(specializations.back().end(), v.begin(), v.end());
   }
-  vk::SpecializationInfo spec(entries, vk::ArrayProxyNoTemporaries<const std::uint32_t>(values));
-  vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main",
-                                          entries.empty() ? nullptr : &spec);
-  const auto start = std::chrono::steady_clock::now();
-  pipeline_ = vk::raii::Pipeline(dev, ctx.pipeline_cache(), vk::ComputePipelineCreateInfo({}, stage, *layout_));
-  creation_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& constants : specializations) {
+    std::vector<vk::SpecializationMapEntry> entries;
+    std::vector<std::uint32_t> values;
+    for (const auto& s : constants) {
+      entries.emplace_back(s.id, static_cast<std::uint32_t>(values.size() * 4), 4);
+      values.push_back(s.bits);
+    }
+    vk::SpecializationInfo spec(entries, vk::ArrayProxyNoTemporaries<const std::uint32_t>(values));
+    vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module_, "main",
+                                            entries.empty() ? nullptr : &spec);
+    const auto start = std::chrono::steady_clock::now();
+    pipelines_.emplace_back(dev, ctx.pipeline_cache(), vk::ComputePipelineCreateInfo({}, stage, *layout_));
+    creation_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
 
   // Each pipeline owns the one descriptor set it is used with, from a pool sized for exactly that
   // set: pipelines are created once per render (not per frame), so a shared pool with a free list
@@ -88,11 +96,13 @@ void ComputePipeline::set_texel_buffer(std::uint32_t binding, const TexelBuffer&
 }
 
 void ComputePipeline::dispatch(vk::CommandBuffer cb, std::uint32_t gx, std::uint32_t gy, std::uint32_t gz,
-                               std::span<const std::byte> push) const {
+                               std::span<const std::byte> push, std::size_t variant) const {
+  if (variant >= pipelines_.size())
+    throw std::invalid_argument("ComputePipeline::dispatch: no variant " + std::to_string(variant));
   if (push.size() != desc_.push_constant_size)
     throw std::invalid_argument("ComputePipeline::dispatch: push constant size " + std::to_string(push.size()) +
                                 " != " + std::to_string(desc_.push_constant_size));
-  cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline_);
+  cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipelines_[variant]);
   if (*set_) cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout_, 0, *set_, {});
   if (!push.empty()) cb.pushConstants(*layout_, vk::ShaderStageFlagBits::eCompute, 0, push.size(), push.data());
   cb.dispatch(gx, gy, gz);

@@ -1,6 +1,7 @@
 #pragma once
 // A compute pipeline built from SPIR-V, with its descriptor set layout, one descriptor set,
-// push constants and specialization constants.
+// push constants and specialization constants; optionally more than one specialization of the shader
+// (variants), which share the layout, the set and the push constants.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -32,9 +33,14 @@ struct PipelineDesc {
   std::vector<SpecConstant> spec_constants;
 };
 
+// More specializations of one shader: each entry is one more pipeline (variant 1, 2, ...) with
+// desc.spec_constants plus its own; variant 0 has desc.spec_constants alone.
+using PipelineVariants = std::vector<std::vector<SpecConstant>>;
+
 class ComputePipeline {
  public:
-  ComputePipeline(const Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc);
+  ComputePipeline(const Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc,
+                  const PipelineVariants& variants = {});
 
   // Point a binding at a resource. Images are used in VK_IMAGE_LAYOUT_GENERAL.
   void set_storage_image(std::uint32_t binding, const Image& image);
@@ -43,11 +49,11 @@ class ComputePipeline {
   void set_uniform_buffer(std::uint32_t binding, const Buffer& buffer);
   void set_texel_buffer(std::uint32_t binding, const TexelBuffer& buffer);
 
-  // Binds the pipeline and its set, pushes `push` (size must match), and dispatches.
+  // Binds the pipeline (its `variant`) and its set, pushes `push` (size must match), and dispatches.
   void dispatch(vk::CommandBuffer cb, std::uint32_t groups_x, std::uint32_t groups_y, std::uint32_t groups_z,
-                std::span<const std::byte> push = {}) const;
+                std::span<const std::byte> push = {}, std::size_t variant = 0) const;
 
-  // Host time of vkCreateComputePipelines (lavapipe JITs later, at the first dispatch).
+  // Host time of vkCreateComputePipelines, all variants (lavapipe JITs later, at the first dispatch).
   double creation_ms() const { return creation_ms_; }
 
  private:
@@ -56,7 +62,7 @@ class ComputePipeline {
   vk::raii::ShaderModule module_{nullptr};
   vk::raii::DescriptorSetLayout set_layout_{nullptr};
   vk::raii::PipelineLayout layout_{nullptr};
-  vk::raii::Pipeline pipeline_{nullptr};
+  std::vector<vk::raii::Pipeline> pipelines_;  // variant 0, then desc.variants
   vk::raii::DescriptorPool pool_{nullptr};
   vk::raii::DescriptorSet set_{nullptr};
   double creation_ms_ = 0;

@@ -9,7 +9,8 @@
 //   QTRACE_FLOAT64   the scene is also available as `double sdf(dvec3)` (the float64 ground truth)
 //   QT_PRUNE         the scene is evaluated by the tape interpreter (prune/tape.glsl, through
 //                    scene_api.glsl), and the leaves it evaluates are counted per pixel
-// Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95).
+// Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95), QT_SPEC_OUTPUTS
+// (true; false compiles the trace-only pass of the timed frames).
 // Inputs: RenderParams push constants and the scene, `scene_api.glsl` (float sdf(vec3),
 // vec3 sdf_color(vec3), double sdf(dvec3) under QTRACE_FLOAT64). Contract: render_interface.h.
 // Tracer conventions (tolerance, status, iteration and evaluation counts): tracers/common.glsl and
@@ -45,6 +46,11 @@ layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D lea
 #endif
 
 #define QT_INF uintBitsToFloat(0x7f800000u)  // +inf
+
+// False in the pipeline of the timed frames: the normals, the shading and the leaves count are then
+// not part of its code. Lavapipe runs the code of a branch that no lane takes (masked), so a branch on
+// the push constant's flags alone left 7 SDF evaluations per pixel in every timed frame.
+layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
 
 // Normals: central differences with h = max(QT_NORMAL_H_CONE * t * pixel_radius,
 // QT_NORMAL_H_FLOOR_REL * scene_size): about the pixel footprint at the hit, so that float32 noise
@@ -94,10 +100,18 @@ vec3 linear_to_srgb(vec3 c) {
 }
 
 // Unit normal from the central-difference gradient of sdf (6 evaluations, not counted in the AOV).
+// The evaluations run in a loop, so that the pass holds one copy of the scene's code for them, not
+// six (inlined scenes JIT in time that grows with their code). Per axis a the gradient is
+// sdf(p + h e_a) - sdf(p - h e_a), summed from 0 in that order, so it is exactly that difference.
 vec3 surface_normal(vec3 p, float h, vec3 view_dir) {
-    vec3 g = vec3(sdf(p + vec3(h, 0.0, 0.0)) - sdf(p - vec3(h, 0.0, 0.0)),
-                  sdf(p + vec3(0.0, h, 0.0)) - sdf(p - vec3(0.0, h, 0.0)),
-                  sdf(p + vec3(0.0, 0.0, h)) - sdf(p - vec3(0.0, 0.0, h)));
+    vec3 g = vec3(0.0);
+    for (uint k = 0u; k < 6u; ++k) {
+        uint axis = k >> 1u;
+        float side = (k & 1u) == 0u ? 1.0 : -1.0;
+        vec3 e = vec3(0.0);
+        e[axis] = side * h;
+        g[axis] += side * sdf(p + e);
+    }
     float len = length(g);
     // A flat (or non-finite) difference has no direction: face the viewer.
     if (!(len > 0.0) || isinf(len)) return -view_dir;
@@ -142,6 +156,7 @@ void main() {
     float depth = on_surface ? result.t : QT_INF;
     imageStore(aov_image, texel,
                vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
+    if (!qt_spec_outputs) return;
 #if defined(QT_PRUNE) || defined(QT_GUARDS)
     // The leaves the tracer's evaluations went through (normals and colour below are not counted);
     // like the normals, only in the frame that writes the outputs (the trace is the same).
@@ -149,7 +164,7 @@ void main() {
         imageStore(leaves_image, texel, vec4(float(qt_leaf_evaluations), 0.0, 0.0, 0.0));
 #endif
 
-    // Normals and shading only when asked for: timed frames trace and write the AOV image alone.
+    // Normals and shading only when asked for (the timed frames use the pipeline without them).
     if ((params.control.y & (QT_FLAG_NORMALS | QT_FLAG_SHADE)) == 0u) return;
     vec3 normal = vec3(0.0);
     vec3 p = ray.o + result.t * ray.d;

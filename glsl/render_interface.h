@@ -88,5 +88,9 @@ struct FieldRayChunk {
 // Tracer constants, as specialization constants (constant_id).
 #define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)
 #define QT_SPEC_ENHANCED_OMEGA 1   // float, default 0.95 (enhanced sphere tracing, Balint & Valasek 2018)
+// The render pass's outputs, a specialization constant so that the pipeline of the timed frames holds
+// no code for them (docs/getting-started.md, "How the frames are timed").
+#define QT_SPEC_OUTPUTS 2          // bool, default true: normals, shading and the leaves count; false:
+                                   // trace and write the AOV image only
 
 #endif

@@ -50,6 +50,9 @@ engine::CompileRequest render_pass_source(const SceneShader& scene, Method metho
   return request;
 }
 
+// The pipeline variants of the render pass (QT_SPEC_OUTPUTS).
+constexpr std::size_t kWithOutputs = 0, kTraceOnly = 1;
+
 struct Renderer::Impl {
   const engine::Context& ctx;
   RenderSettings settings;
@@ -102,7 +105,8 @@ struct Renderer::Impl {
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
                            spec_float(QT_SPEC_ENHANCED_OMEGA, settings.enhanced_omega)};
-    pipeline = std::make_unique<ComputePipeline>(ctx, spirv, desc);
+    // Variant 0 writes every output; variant 1 (kTraceOnly) is the timed frames' trace-only pass.
+    pipeline = std::make_unique<ComputePipeline>(ctx, spirv, desc, PipelineVariants{{spec_uint(QT_SPEC_OUTPUTS, 0)}});
     timing.pipeline_ms = pipeline->creation_ms();
 
     color = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR8G8B8A8Unorm});
@@ -156,13 +160,14 @@ struct Renderer::Impl {
   }
 
   // One frame: every tile, each bracketed by timestamps; returns the summed GPU milliseconds.
-  // `outputs` = also write normals (and the shaded colour); timed frames trace only.
+  // `outputs` = also write normals (and the shaded colour); timed frames trace only, with the
+  // pipeline variant that holds no code for the outputs.
   double frame(engine::TimestampQueries& stamps, bool outputs) {
     gpu::RenderParams p = params();
     if (!outputs) p.control.y = 0;
     ctx.submit_and_wait([&](vk::CommandBuffer cb) {
       stamps.reset(cb);
-      record_tiles(cb, p, &stamps);
+      record_tiles(cb, p, &stamps, outputs ? kWithOutputs : kTraceOnly);
     });
     auto values = stamps.read();
     double total = 0;
@@ -172,7 +177,8 @@ struct Renderer::Impl {
     return total;
   }
 
-  void record_tiles(vk::CommandBuffer cb, gpu::RenderParams p, const engine::TimestampQueries* stamps) const {
+  void record_tiles(vk::CommandBuffer cb, gpu::RenderParams p, const engine::TimestampQueries* stamps,
+                    std::size_t variant) const {
     const std::uint32_t T = settings.tile;
     const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
     std::uint32_t q = 0;
@@ -183,7 +189,8 @@ struct Renderer::Impl {
         const std::uint32_t w = std::min(T, settings.width - tx * T), h = std::min(T, settings.height - ty * T);
         if (stamps) stamps->stamp(cb, q++);
         pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X,
-                           (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y, 1, std::as_bytes(std::span(&p, 1)));
+                           (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y, 1, std::as_bytes(std::span(&p, 1)),
+                           variant);
         if (stamps) stamps->stamp(cb, q++);
       }
   }
@@ -197,11 +204,13 @@ struct Renderer::Impl {
     return *timestamps;
   }
 
-  // The warm-up frame writes every output (lavapipe JITs the pipeline here); the timed frames then
-  // trace only, so the times compare methods and not shading. The AOV image they write is identical
-  // to the warm-up's (the trace does not depend on the flags).
+  // Two warm-up frames, each the first of its pipeline variant (lavapipe JITs it there): one of the
+  // trace-only variant, then one that writes every output. The timed frames then trace only, so the
+  // times compare methods and not shading. The AOV image they write is the warm-up's (the trace is
+  // the same code; tested).
   void warm_up() {
     timing.frame_ms.clear();
+    timing.trace_first_dispatch_ms = frame(stamps(), false);
     timing.first_dispatch_ms = frame(stamps(), true);
   }
 
@@ -251,9 +260,10 @@ void Renderer::show(engine::Window& window, const scene::Camera& camera) {
   impl_->settings.camera = camera;
   gpu::RenderParams p = impl_->params();
   p.control.y = QT_FLAG_SHADE | QT_FLAG_NORMALS;
-  window.present(*impl_->color, [&](vk::CommandBuffer cb) { impl_->record_tiles(cb, p, nullptr); });
+  window.present(*impl_->color, [&](vk::CommandBuffer cb) { impl_->record_tiles(cb, p, nullptr, kWithOutputs); });
 }
 
 std::vector<std::uint8_t> Renderer::download_color() const { return as_rgba8(impl_->color->download()); }
+std::vector<float> Renderer::download_aov() const { return impl_->aov->download_as<float>(); }
 
 }  // namespace qtrace::render

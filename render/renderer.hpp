@@ -25,6 +25,7 @@ struct RenderTiming {
   std::size_t spirv_words = 0;
   double pipeline_ms = 0;            // vkCreateComputePipelines
   double first_dispatch_ms = 0;      // GPU time of the warm-up frame: trace + normals + shading (+ lavapipe's JIT)
+  double trace_first_dispatch_ms = 0;  // GPU time of the trace-only warm-up frame (+ the JIT of its variant)
   std::vector<double> frame_ms;      // GPU time of each timed frame, tracing only (sum over its tiles)
   double median_ms = 0, min_ms = 0, max_ms = 0;
   std::optional<FieldBuildStats> field;  // quadric methods: the field's build
@@ -59,7 +60,8 @@ class Renderer {
 
   const RenderSettings& settings() const;
 
-  // One warm-up frame that writes every output, then `repeat` timed frames that trace only.
+  // A trace-only warm-up frame, one warm-up frame that writes every output, then `repeat` timed frames
+  // that trace only (with a pipeline variant that holds no code for the outputs).
   RenderResult render();
 
   // The steps of render(), for a caller that interleaves the timed frames of several renderers, so
@@ -75,6 +77,8 @@ class Renderer {
   void show(engine::Window& window, const scene::Camera& camera);
   // The shaded colour image of the last frame (RGBA8, row 0 at the top).
   std::vector<std::uint8_t> download_color() const;
+  // The AOV image as the last frame left it (rgba32f, row-major).
+  std::vector<float> download_aov() const;
 
  private:
   struct Impl;

@@ -3,7 +3,9 @@
 // (one dispatch per tile), with the quadric field built on the GPU, and with pruning on and off for a
 // scene above --prune-min. A render is a pure function of its inputs; a race in the field build (its
 // k is a min over the rays, taken with an atomic min, which is order-free) or a timestamp in a file
-// header would break that, as OpenImageIO's EXR capture date once did.
+// header would break that, as OpenImageIO's EXR capture date once did. And the timed frames, which
+// use a pipeline variant without the outputs' code, trace exactly what the frame with outputs traced.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,8 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include "gpu_fixture.hpp"
 #include "render/method.hpp"
+#include "render/renderer.hpp"
+#include "render/scene_shader.hpp"
 #include "run_cli.hpp"
+#include "scenegen/scene.hpp"
 
 namespace qtrace {
 namespace {
@@ -85,6 +91,49 @@ TEST(Determinism, PrunedAndUnprunedRendersAreTheSameAcrossRunsAndTileSizes) {
   std::ofstream(dir + "/lattice.json") << lattice_scene();
   expect_identical_outputs(dir + "/lattice.json", {"--prune", "on", "--prune-min", "20"}, "determinism-prune-on");
   expect_identical_outputs(dir + "/lattice.json", {"--prune", "off"}, "determinism-prune-off");
+}
+
+// The warm-up leaves the AOV image of the variant with outputs (normals, shading, leaves count); a
+// timed frame overwrites it with the trace-only variant's. Both must be the same, bit for bit, for
+// every method, pruned and inlined: else the timed frames would time another trace than the one the
+// outputs and the accuracy figures come from.
+class TimedFrames : public test::GpuTest {};
+
+TEST_F(TimedFrames, TraceExactlyWhatTheFrameWithOutputsTraced) {
+  const auto dir = test::temp_dir("timed-frames");
+  std::ofstream(dir + "/lattice.json") << lattice_scene();
+  const scene::Scene sc = scene::load_scene(dir + "/lattice.json");
+  render::PruneOptions forced;
+  forced.min_primitives = 0;
+  const render::SceneShader shader = render::scene_shader(sc, forced);
+  int compared = 0;
+  for (bool prune : {false, true}) {
+    for (const auto& info : render::methods()) {
+      render::RenderSettings s;
+      s.method = info.method;
+      s.width = 48;
+      s.height = 32;
+      s.max_iterations = 48;
+      s.camera = scene::camera_or_default(sc);
+      s.prune = prune;
+      s.field.resolution = 10;
+      s.field.rays = 200;
+      render::Renderer renderer(ctx(), shader, s);
+      renderer.warm_up();
+      const std::vector<float> with_outputs = renderer.download_aov();
+      renderer.timed_frame();
+      const std::vector<float> trace_only = renderer.download_aov();
+      ASSERT_EQ(with_outputs.size(), trace_only.size());
+      int differ = 0;
+      for (std::size_t i = 0; i < with_outputs.size(); ++i)
+        differ += std::memcmp(&with_outputs[i], &trace_only[i], sizeof(float)) != 0;
+      EXPECT_EQ(differ, 0) << info.name << (prune ? ", pruned" : ", inlined") << ": AOV values that differ";
+      const bool pruned = prune && !render::is_ground_truth(info.method);  // the reference never is
+      EXPECT_EQ(renderer.result().eval, pruned ? render::SceneEval::pruned : render::SceneEval::inline_glsl) << info.name;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 2 * int(render::methods().size()));
 }
 
 }  // namespace
