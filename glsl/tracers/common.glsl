@@ -25,6 +25,12 @@
 //   caller afterwards (normals, colour) are not counted.
 // * TraceResult.t is the last accepted point: the hit point on HIT, the stopping point on
 //   UNCONVERGED, and the last point inside the box on MISS.
+// * One evaluation per trip: a tracer's loop evaluates the SDF at one place in its body, and a step
+//   that needs a second evaluation (a fall-back) takes a second trip. A device that runs SIMD lanes
+//   in lockstep runs a call in a branch for every lane, whether any lane takes the branch or not
+//   (lavapipe does, for every branch): a fall-back written as an `if` with its own evaluation then
+//   costs a full evaluation in every iteration of every ray (docs/tracers.md, "What a frame costs on
+//   lavapipe"). The points evaluated, their order and the counts are the same either way.
 #ifndef QT_TRACERS_COMMON_GLSL
 #define QT_TRACERS_COMMON_GLSL
 

@@ -21,6 +21,8 @@
 //    takes the upper clamp without dividing.
 //  * Step clamp: the predicted step never goes past t_max.
 //  * After a fall-back, the next prediction uses the step actually taken and its two samples.
+// The loop takes one evaluation per trip, the fall-back's on a trip of its own (common.glsl, "One
+// evaluation per trip").
 #ifndef QT_TRACERS_ENHANCED_GLSL
 #define QT_TRACERS_ENHANCED_GLSL
 
@@ -40,31 +42,35 @@ TraceResult trace_enhanced(Ray ray, TraceParams params) {
     float r = qt_sample(ray, t, evaluations);
     float r_prev = 0.0;  // sdf at the previous accepted point (valid for i > 0)
     float d_prev = 0.0;  // previous step actually taken (valid for i > 0)
-    for (uint i = 0u;; ++i) {
-        if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
-        if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
-        float remaining = params.t_max - t;
-        if (r > remaining) return qt_result(t, i, evaluations, QT_STATUS_MISS);
-
-        float delta = r;  // explicit first step: the plain sphere step
-        if (i > 0u) {
-            // Balint & Valasek 2018, Sec. 3: planar prediction with the omega reduction.
-            float num = d_prev + r - r_prev;
-            float den = d_prev - r + r_prev;
-            float ratio = QT_ENHANCED_MAX_RATIO;
-            if (den * QT_ENHANCED_MAX_RATIO > num) ratio = max(num / den, 0.0);  // den > 0 here
-            delta = min(r * (1.0 + qt_enhanced_omega * ratio), remaining);
+    bool fall_back = false;  // this trip evaluates the plain step r of iteration i
+    for (uint i = 0u;;) {
+        float delta = r;  // the first step, and a fall-back: the plain sphere step
+        if (!fall_back) {
+            if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
+            if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
+            float remaining = params.t_max - t;
+            if (r > remaining) return qt_result(t, i, evaluations, QT_STATUS_MISS);
+            if (i > 0u) {
+                // Balint & Valasek 2018, Sec. 3: planar prediction with the omega reduction.
+                float num = d_prev + r - r_prev;
+                float den = d_prev - r + r_prev;
+                float ratio = QT_ENHANCED_MAX_RATIO;
+                if (den * QT_ENHANCED_MAX_RATIO > num) ratio = max(num / den, 0.0);  // den > 0 here
+                delta = min(r * (1.0 + qt_enhanced_omega * ratio), remaining);
+            }
         }
         float r_next = qt_sample(ray, t + delta, evaluations);
-        // Balint & Valasek 2018: if the unbounding spheres do not overlap, fall back to r.
-        if (delta > r && delta > r + r_next) {
-            delta = r;
-            r_next = qt_sample(ray, t + delta, evaluations);
+        // Balint & Valasek 2018: if the unbounding spheres do not overlap, fall back to r (next trip).
+        if (!fall_back && delta > r && delta > r + r_next) {
+            fall_back = true;
+            continue;
         }
+        fall_back = false;
         r_prev = r;
         d_prev = delta;
         t += delta;
         r = r_next;
+        ++i;
     }
     return qt_result(t, 0u, evaluations, QT_STATUS_UNCONVERGED);  // not reached
 }

@@ -39,6 +39,23 @@ struct QuadricPhase {
     bool inside;       // the start point is a hit (see the start test above)
 };
 
+// The field's step at p, and in `lower` a lower bound of the SDF there.
+float quadric_field_step(vec3 p, Ray ray, out float lower) {
+    float outside = field_box_distance(p);
+    float step = outside;
+    lower = outside;
+    if (outside <= 0.0) {
+        FieldSample s = field_nearest(p);
+        step = s.d - distance(p, s.pivot);
+        lower = step;
+        if (s.valid) {
+            float unit = field_quadric_unit(s.d);
+            step = max(step, unit * quadric_step(s.k, s.n, (p - s.pivot) / unit, ray.d));
+        }
+    }
+    return step;
+}
+
 // exact: configuration (i), which may evaluate the exact SDF; else (ii), which reads only the field.
 QuadricPhase quadric_phase(Ray ray, TraceParams params, bool exact) {
     QuadricPhase ph;
@@ -48,34 +65,29 @@ QuadricPhase quadric_phase(Ray ray, TraceParams params, bool exact) {
     ph.missed = false;
     ph.inside = false;
     float h = field_params.lo.w;
-    while (ph.iterations < params.max_iterations) {
-        vec3 p = ray.o + ph.t * ray.d;
-        float outside = field_box_distance(p);
-        float step = outside;
-        float lower = outside;  // a lower bound of the SDF at p
-        if (outside <= 0.0) {
-            FieldSample s = field_nearest(p);
-            step = s.d - distance(p, s.pivot);
-            lower = step;
-            if (s.valid) {
-                float unit = field_quadric_unit(s.d);
-                step = max(step, unit * quadric_step(s.k, s.n, (p - s.pivot) / unit, ray.d));
-            }
+    if (params.max_iterations == 0u) return ph;
+    float lower;
+    float step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower);
+    // At the start point only: where the field cannot rule out being inside the solid, one exact test.
+    // It comes before the loop, so that a device that runs every branch (lavapipe) pays for it once
+    // per ray rather than once per field step.
+    if (step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)) && !(lower >= qt_tolerance(params, ph.t))) {
+        float r0 = exact ? qt_sample(ray, ph.t, ph.evaluations) : field_distance(ray.o + ph.t * ray.d);
+        if (r0 < qt_tolerance(params, ph.t)) {
+            ph.inside = true;
+            return ph;
         }
+    }
+    for (;;) {
         if (!(step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)))) break;
-        if (ph.iterations == 0u && !(lower >= qt_tolerance(params, ph.t))) {
-            float r0 = exact ? qt_sample(ray, ph.t, ph.evaluations) : field_distance(p);
-            if (r0 < qt_tolerance(params, ph.t)) {
-                ph.inside = true;
-                break;
-            }
-        }
         if (step > params.t_max - ph.t) {
             ph.missed = true;
             break;
         }
         ph.t += step;
         ph.iterations += 1u;
+        if (ph.iterations >= params.max_iterations) break;
+        step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower);
     }
     return ph;
 }

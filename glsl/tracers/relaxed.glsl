@@ -16,7 +16,9 @@
 //  * every iteration ends at an evaluated, verified point at least as far as the plain sphere step
 //    from the same point, so iteration counts compare directly with trace_sphere, and UNCONVERGED
 //    rays stop at a sample rather than at a rejected one (Keinert's listing steps back from it).
-// The price is one extra evaluation per failed step, which the evaluation counter shows.
+// The price is one extra evaluation per failed step, which the evaluation counter shows. The loop
+// takes one evaluation per trip, the fall-back's on a trip of its own (common.glsl, "One evaluation
+// per trip").
 // The overlap test uses the signed r': a sample that lands inside the solid (r' < 0) always fails,
 // since delta > r there, so accepted points are never behind the surface.
 #ifndef QT_TRACERS_RELAXED_GLSL
@@ -30,22 +32,27 @@ TraceResult trace_relaxed(Ray ray, TraceParams params) {
     uint evaluations = 0u;
     float t = params.t_min;
     float r = qt_sample(ray, t, evaluations);
-    for (uint i = 0u;; ++i) {
-        if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
-        if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
-        float remaining = params.t_max - t;
-        if (r > remaining) return qt_result(t, i, evaluations, QT_STATUS_MISS);
-
-        // Over-relaxed step (Keinert et al. 2014, Sec. 3.1), clamped to the end of the segment.
-        float delta = min(qt_relax_omega * r, remaining);
-        float r_next = qt_sample(ray, t + delta, evaluations);
-        // Spheres do not overlap: the segment may hold a surface. Take the plain step instead.
-        if (delta > r && delta > r + r_next) {
-            delta = r;
-            r_next = qt_sample(ray, t + delta, evaluations);
+    bool fall_back = false;  // this trip evaluates the plain step r of iteration i
+    for (uint i = 0u;;) {
+        float delta = r;
+        if (!fall_back) {
+            if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
+            if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
+            float remaining = params.t_max - t;
+            if (r > remaining) return qt_result(t, i, evaluations, QT_STATUS_MISS);
+            // Over-relaxed step (Keinert et al. 2014, Sec. 3.1), clamped to the end of the segment.
+            delta = min(qt_relax_omega * r, remaining);
         }
+        float r_next = qt_sample(ray, t + delta, evaluations);
+        // Spheres do not overlap: the segment may hold a surface. Take the plain step instead (next trip).
+        if (!fall_back && delta > r && delta > r + r_next) {
+            fall_back = true;
+            continue;
+        }
+        fall_back = false;
         t += delta;
         r = r_next;
+        ++i;
     }
     return qt_result(t, 0u, evaluations, QT_STATUS_UNCONVERGED);  // not reached
 }
