@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Measures what a scene costs as its primitive count grows (docs/pruning.md, "Scale"): the size of
 the generated GLSL (the scene as inline code, which the ground truth compiles) and of the SPIR-V
-of the render pass actually compiled, glslang, pipeline creation, the first dispatch (which includes lavapipe's LLVM
-JIT), the pruning build, one timed frame, the time to the first image and the peak memory, with
+of the render pass actually compiled, glslang, pipeline creation, the first dispatches (the two pipeline
+variants' warm-up frames, trace-only and with outputs, which include lavapipe's LLVM JIT), the pruning build, one timed frame, the time to the first image and the peak memory, with
 pruning on and off, for random scenes of spheres and boxes (tools/random-scene.py).
 
 Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--method sphere]
@@ -73,7 +73,7 @@ def main():
 
     print(f"`qtrace render --method {args.method} --size {args.size} --iterations 32 --repeat {args.repeat}`, "
           "random spheres and boxes (tools/random-scene.py N 1)\n")
-    print("| primitives | prune | eval | scene GLSL KiB | SPIR-V KiB | glslang ms | pipeline ms | first dispatch ms | prune build ms "
+    print("| primitives | prune | eval | scene GLSL KiB | SPIR-V KiB | glslang ms | pipeline ms | first dispatches ms | prune build ms "
           "| tape MiB | prims/eval | field build ms | frame ms | first image s | peak RSS MiB |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as out:
@@ -94,7 +94,7 @@ def main():
                 field = f"{s['field']['build_gpu_ms']:.0f}" if "field" in s else "-"
                 active = p.get("mean_active_primitives", s["scene"]["primitives"])
                 print(f"| {n} | {prune} | {p.get('eval', '-')} | {c['scene_glsl_bytes'] / 1024:.0f} | {c['spirv_words'] * 4 / 1024:.0f} | "
-                      f"{c['glslang']:.0f} | {c['pipeline']:.0f} | {g['warmup']:.0f} | {build} | {tape} | "
+                      f"{c['glslang']:.0f} | {c['pipeline']:.0f} | {g['warmup'] + g['trace_warmup']:.0f} | {build} | {tape} | "
                       f"{active:.1f} | {field} | {g['median']:.1f} | {s['_wall_s']:.1f} | {s['_rss_mib']:.0f} |", flush=True)
 
 
