@@ -19,9 +19,10 @@ namespace qtrace::render {
 enum class PruneMode { tape, guards };
 
 // Scenes with more primitives are not inlined as GLSL: the LLVM JIT of the inlined code grows
-// faster than the scene (lavapipe, cold cache: 512 spheres 9.7 s, 1024 about 40 s, 4096 over 15
-// minutes), while the tape interpreter on the full expression compiles once, in well under a second,
-// and runs a frame within 1.7 times the inlined code's time (docs/pruning.md, "Scale"). Their
+// faster than the scene (lavapipe, cold cache, both pipeline variants of the render pass: 256
+// primitives 1.6 s, 1024 13 s; 4096 took over 15 minutes), while the tape interpreter on the full
+// expression compiles in a few seconds at most and runs a frame within 1.8 times the inlined code's
+// time (docs/pruning.md, "Scale"). Their
 // whole-scene evaluations, the ground truth included, run that interpreter (float32).
 inline constexpr int kMaxInlinePrimitives = 1024;
 
@@ -31,7 +32,7 @@ struct PruneOptions {
   // --prune-min: smaller scenes are evaluated inline even with pruning on. The tape interpreter
   // costs a fixed amount per evaluation (a cell lookup, two texel fetches per leaf, the stack), so
   // it wins only where the scene is large enough: on lavapipe, paper models 0, 1, 3 and 4 (5-19
-  // primitives) ran 0.50-0.97 times as fast pruned, model 2 (24) 1.23 times (docs/pruning.md).
+  // primitives) ran 0.68-1.07 times as fast pruned, model 2 (24) 1.04 times (docs/pruning.md).
   int min_primitives = 20;
 };
 
