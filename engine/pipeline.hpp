@@ -62,7 +62,7 @@ class ComputePipeline {
   vk::raii::ShaderModule module_{nullptr};
   vk::raii::DescriptorSetLayout set_layout_{nullptr};
   vk::raii::PipelineLayout layout_{nullptr};
-  std::vector<vk::raii::Pipeline> pipelines_;  // variant 0, then desc.variants
+  std::vector<vk::raii::Pipeline> pipelines_;  // variant 0, then one per PipelineVariants entry
   vk::raii::DescriptorPool pool_{nullptr};
   vk::raii::DescriptorSet set_{nullptr};
   double creation_ms_ = 0;

@@ -22,8 +22,8 @@ enum class PruneMode { tape, guards };
 // faster than the scene (lavapipe, cold cache, both pipeline variants of the render pass: 256
 // primitives 1.6 s, 1024 13 s; 4096 took over 15 minutes), while the tape interpreter on the full
 // expression compiles in a few seconds at most and runs a frame within 1.8 times the inlined code's
-// time (docs/pruning.md, "Scale"). Their
-// whole-scene evaluations, the ground truth included, run that interpreter (float32).
+// time (docs/pruning.md, "Scale"). Their whole-scene evaluations, the ground truth included, run
+// that interpreter (float32).
 inline constexpr int kMaxInlinePrimitives = 1024;
 
 struct PruneOptions {

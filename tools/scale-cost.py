@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Measures what a scene costs as its primitive count grows (docs/pruning.md, "Scale"): the size of
 the generated GLSL (the scene as inline code, which the ground truth compiles) and of the SPIR-V
-of the render pass actually compiled, glslang, pipeline creation, the first dispatches (the two pipeline
-variants' warm-up frames, trace-only and with outputs, which include lavapipe's LLVM JIT), the pruning build, one timed frame, the time to the first image and the peak memory, with
-pruning on and off, for random scenes of spheres and boxes (tools/random-scene.py).
+of the render pass actually compiled, glslang, pipeline creation, the first dispatches (the warm-up
+frames of the pass's two pipeline variants, trace-only and with outputs, which include lavapipe's
+LLVM JIT), the pruning build, one timed frame, the time to the first image and the peak memory,
+with pruning on and off, for random scenes of spheres and boxes (tools/random-scene.py).
 
 Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--method sphere]
                            [--prune on,off] [--timeout 900] [--repeat 3] [--field-rays R] N [N ...] > table.md
