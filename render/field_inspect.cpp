@@ -326,7 +326,7 @@ std::string field_stats_json(const FieldReportContext& ctx, const QuadricField& 
   const FieldBuildStats& b = field.stats();
   json j = {
       {"scene", {{"file", ctx.scene_file}, {"name", ctx.scene_name}, {"primitives", ctx.primitives}}},
-      {"device", {{"name", ctx.device}, {"driver", ctx.driver}}},
+      {"device", {{"name", ctx.device}, {"driver", ctx.driver}, {"host_cpu", ctx.host_cpu}}},
       {"field",
        {{"res", {l.res.x, l.res.y, l.res.z}},
         {"points", l.points()},

@@ -126,6 +126,7 @@ FieldVerification verify_field(const scene::Scene& scene, const FieldLayout& lay
 struct FieldReportContext {
   std::string scene_file, scene_name, device, driver;
   int primitives = 0;
+  std::string host_cpu;  // the host's CPU (tools/cli_common.hpp, host_cpu)
 };
 // The `qtrace field --stats` JSON: the grid, the settings, the build's costs, k's distribution and,
 // when given, the verification with its failing points.

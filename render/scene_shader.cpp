@@ -27,7 +27,7 @@ SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options)
       const auto start = std::chrono::steady_clock::now();
       p->tape = scene::make_tape(pruned);
       p->tape_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      if (!s.glsl.empty()) {
+      if (options.guards && !s.glsl.empty()) {
         scene::EmitOptions guards;
         guards.guards = true;
         p->guard_glsl = scene::emit_glsl(scene, nullptr, guards);
@@ -53,6 +53,8 @@ const char* scene_eval_name(SceneEval e) {
 SceneEval scene_eval(const SceneShader& s, bool prune, bool ground_truth, PruneMode mode) {
   if (prune && !ground_truth && s.prune) {
     if (mode == PruneMode::tape) return SceneEval::pruned;
+    if (!s.glsl.empty() && s.prune->guard_glsl.empty())
+      throw std::logic_error("scene_eval: guards requested, but the scene shader was built without them");
     if (!s.prune->guard_glsl.empty()) return SceneEval::guarded;
   }
   return s.glsl.empty() ? SceneEval::full_tape : SceneEval::inline_glsl;

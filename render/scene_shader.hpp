@@ -34,6 +34,9 @@ struct PruneOptions {
   // it wins only where the scene is large enough: on lavapipe, paper models 0, 1, 3 and 4 (5-19
   // primitives) ran 0.68-1.07 times as fast pruned, model 2 (24) 1.04 times (docs/pruning.md).
   int min_primitives = 20;
+  // Also build the guards candidate (--prune-mode guards): the guarded inline code and the trees'
+  // masks. Only that mode uses them, and their build takes longer than the grid's on the paper scenes.
+  bool guards = false;
 };
 
 inline constexpr int kDefaultPruneResolution = 64;
@@ -45,7 +48,7 @@ struct ScenePrune {
   scene::Tape tape;              // every cell's pruned tree
   double tape_ms = 0;            // encoding the tapes (host time)
   // The guards candidate (PruneMode::guards), for scenes that are inlined: the inline code with
-  // guards, and the masks of the trees.
+  // guards, and the masks of the trees. Empty unless built with PruneOptions::guards.
   std::string guard_glsl;
   scene::GuardMasks masks;
 };

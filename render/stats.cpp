@@ -191,7 +191,7 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
       {"qtrace_stats", 1},
       {"method", std::string(method_name(s.method))},
       {"scene", {{"file", ctx.scene_file}, {"name", ctx.scene_name}, {"primitives", ctx.primitives}}},
-      {"device", {{"name", ctx.device}, {"driver", ctx.driver}, {"vulkan", ctx.api_version}}},
+      {"device", {{"name", ctx.device}, {"driver", ctx.driver}, {"vulkan", ctx.api_version}, {"host_cpu", ctx.host_cpu}}},
       {"image", {{"width", s.width}, {"height", s.height}, {"tile", s.tile}}},
       {"camera", {{"eye", xyz(cam.eye)}, {"target", xyz(cam.target)}, {"up", xyz(cam.up)}, {"fov_y", cam.fov_y_deg}}},
       {"iteration_limit", s.max_iterations},

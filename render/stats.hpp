@@ -84,6 +84,7 @@ struct StatsContext {
   std::size_t scene_glsl_bytes = 0;
   int primitives = 0;
   const SceneShader* shader = nullptr;  // for the "prune" section
+  std::string host_cpu;                 // the host's CPU (tools/cli_common.hpp, host_cpu)
 };
 
 // `accuracy` (when the ground truth was rendered too) adds a "vs_reference" section; depth errors

@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <algorithm>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 namespace qtrace::cli {
@@ -136,6 +138,7 @@ render::PruneOptions prune_options(const PruneCli& prune, bool build) {
   p.build = build;
   p.grid.resolution = prune.resolution;
   p.min_primitives = prune.min_primitives;
+  p.guards = parse_prune_mode(prune) == render::PruneMode::guards;
   return p;
 }
 
@@ -159,6 +162,25 @@ std::unique_ptr<engine::Context> make_context(const EngineOptions& opts) {
 std::string device_line(const engine::Context& ctx) {
   const auto& i = ctx.info();
   return i.name + " / " + i.driver + ", Vulkan " + i.api_version;
+}
+
+std::string host_cpu() {
+  std::string model = "unknown";
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto first = line.find_first_not_of(" \t", colon + 1);
+    if (first == std::string::npos) continue;
+    model.clear();
+    for (char c : line.substr(first))  // printable ASCII without quotes and commas: safe in CSV and Markdown
+      model += (c < 32 || c > 126 || c == '"' || c == ',' || c == '|') ? ' ' : c;
+    while (!model.empty() && model.back() == ' ') model.pop_back();
+    break;
+  }
+  const unsigned threads = std::thread::hardware_concurrency();
+  return threads > 0 ? model + ", " + std::to_string(threads) + " hardware threads" : model;
 }
 
 }  // namespace qtrace::cli

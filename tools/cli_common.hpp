@@ -84,6 +84,11 @@ render::FieldProgress field_progress(Progress& progress, std::string prefix);
 // "llvmpipe (LLVM 15.0.6, 256 bits) / llvmpipe: Mesa 22.3.6 (LLVM 15.0.6), Vulkan 1.3.230"
 std::string device_line(const engine::Context& ctx);
 
+// The host's CPU, "AMD EPYC, 2 hardware threads": the model name of /proc/cpuinfo ("unknown" where
+// there is none) and std::thread::hardware_concurrency(). On a software driver (lavapipe) it is the
+// device that did the work, and timings from different hosts are not comparable.
+std::string host_cpu();
+
 }  // namespace qtrace::cli
 
 namespace qtrace::cli {

@@ -199,9 +199,10 @@ int run_bench(const BenchOptions& o) {
 
   // Output: one row per (scene, pruning, start, iteration limit, method).
   const auto& info = ctx->info();
-  std::string md = fmt::format("{} / {}, Vulkan {}; {}x{}, median of {} timed frames; accuracy against the reference "
-                               "(>= 1000 iterations{})\n\n",
-                               info.name, info.driver, info.api_version, size.width, size.height, o.repeat,
+  const std::string host = host_cpu();
+  std::string md = fmt::format("{} / {}, Vulkan {}; host {}; {}x{}, median of {} timed frames; accuracy against the "
+                               "reference (>= 1000 iterations{})\n\n",
+                               info.name, info.driver, info.api_version, host, size.width, size.height, o.repeat,
                                info.float64 ? ", float64" : "");
   md += "| scene | prims | iterations | method | GPU ms | vs sphere | SDF evals/ray | iterations/ray | unconverged | "
         "status != ref | mean depth err / size | depth err sum vs sphere | field build ms | prune | prims/eval | start | "
@@ -213,7 +214,7 @@ int run_bench(const BenchOptions& o) {
                     "depth_error_sum_vs_sphere,field_build_ms,device,driver,prune,eval,mean_active_primitives,"
                     "prune_build_ms,start,false_hits,false_hits_in_band,false_misses,false_misses_in_band,"
                     "surface_error_px_median,surface_error_px_p99,surface_error_px_max,surface_pixels,"
-                    "unconverged_shortfall_mean_rel_size,unconverged_shortfall_max_rel_size\n";
+                    "unconverged_shortfall_mean_rel_size,unconverged_shortfall_max_rel_size,host_cpu\n";
   nlohmann::json js = nlohmann::json::array();
   for (const auto& r : rows) {
     double sphere_ms = 0;
@@ -241,7 +242,7 @@ int run_bench(const BenchOptions& o) {
         a.surface_error_p99);
     csv += fmt::format(
         "{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},"
-        "\"{}\",\"{}\",{},{},{:.6f},{:.3f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n",
+        "\"{}\",\"{}\",{},{},{:.6f},{:.3f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},\"{}\"\n",
         scene, scenes[r.scene].primitive_count, r.iterations, name, size.width, size.height, r.result.timing.median_ms,
         r.result.timing.min_ms, r.result.timing.max_ms, o.repeat, r.counts.mean_evaluations,
         r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations, r.counts.mean_iterations_in_bounds, r.counts.hits,
@@ -249,7 +250,7 @@ int run_bench(const BenchOptions& o) {
         r.rel_error_vs_sphere, field_ms, info.name, info.driver, prune_name, render::scene_eval_name(r.result.eval),
         r.counts.mean_active_primitives, prune_ms, start_name, a.false_hits, a.false_hits_in_band, a.false_misses,
         a.false_misses_in_band, a.surface_error_median, a.surface_error_p99, a.surface_error_max, a.same_surface,
-        a.mean_shortfall / diag, a.max_shortfall / diag);
+        a.mean_shortfall / diag, a.max_shortfall / diag, host);
     nlohmann::json vs = render::accuracy_json(a, diag);
     vs["depth_error_sum_vs_sphere"] = r.rel_error_vs_sphere;
     js.push_back({{"scene", scene}, {"primitives", scenes[r.scene].primitive_count}, {"iterations", r.iterations},
@@ -263,7 +264,7 @@ int run_bench(const BenchOptions& o) {
                   {"mean_iterations_in_bounds", r.counts.mean_iterations_in_bounds},
                   {"hits", r.counts.hits}, {"misses", r.counts.misses}, {"unconverged", r.counts.unconverged},
                   {"vs_reference", vs}, {"field_build_ms", field_ms}, {"device", info.name}, {"driver", info.driver},
-                  {"prune", {{"requested", r.prune}, {"eval", render::scene_eval_name(r.result.eval)},
+                  {"host_cpu", host}, {"prune", {{"requested", r.prune}, {"eval", render::scene_eval_name(r.result.eval)},
                              {"mean_active_primitives", r.counts.mean_active_primitives}, {"build_ms", prune_ms}}}});
   }
   std::fwrite(md.data(), 1, md.size(), stdout);

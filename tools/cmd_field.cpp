@@ -225,7 +225,8 @@ int run_field(const FieldOptions& o) {
     if (!o.exr.empty()) write_field_exr(out, o.exr, qf, points, o.scene);
     if (!o.slices.empty()) write_slices(out, o.slices, qf, points, summary);
     if (!o.stats.empty()) {
-      const render::FieldReportContext rc{o.scene, sc.name, ctx->info().name, ctx->info().driver, sc.primitive_count};
+      const render::FieldReportContext rc{o.scene, sc.name, ctx->info().name, ctx->info().driver, sc.primitive_count,
+                                                host_cpu()};
       io::write_text_file(out, o.stats,
                           render::field_stats_json(rc, qf, points, summary, verification ? &*verification : nullptr));
     }

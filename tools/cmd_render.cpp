@@ -129,7 +129,7 @@ int run_render(const RenderOptions& o) {
   auto ctx = make_context(o.engine);
   const render::StatsContext sctx{o.scene,          sc.name,          ctx->info().name,   ctx->info().driver,
                                   ctx->info().api_version, shader.emit.milliseconds, shader.emit.bytes, sc.primitive_count,
-                                  &shader};
+                                  &shader,          host_cpu()};
 
   struct Row {
     render::Method method;

@@ -35,6 +35,7 @@ render::SceneShader forced_prune(const scene::Scene& sc, int resolution = render
   render::PruneOptions o;
   o.min_primitives = 0;  // the tape even for the smallest scenes
   o.grid.resolution = resolution;
+  o.guards = true;       // and the guards candidate, which one test compares
   return render::scene_shader(sc, o);
 }
 

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -75,6 +77,7 @@ TEST(RenderCli, StatsCountsEqualTheSumsOverTheAovImage) {
     EXPECT_EQ(stats["gpu_ms"]["runs"].size(), 2u);
     EXPECT_GT(stats["gpu_ms"]["median"].get<double>(), 0.0);
     EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
+    EXPECT_FALSE(stats["device"]["host_cpu"].get<std::string>().empty());
     EXPECT_TRUE(stats["compile_ms"].contains("pipeline"));
     const bool quadric = render::uses_field(info.method);
     EXPECT_EQ(stats.contains("field"), quadric);
@@ -284,13 +287,19 @@ TEST(BenchCli, RowsForEveryMethodAndLimitWithAccuracy) {
                        "--markdown", dir + "/b.md"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "| scene | prims | iterations | method |")) << r.output;
-  std::ifstream csv(dir + "/b.csv");
-  int lines = 0;
-  for (std::string line; std::getline(csv, line);) ++lines;
-  EXPECT_EQ(lines, 1 + 2 * 5);  // header + 2 limits x 5 methods
   std::ifstream in(dir + "/b.json");
   auto rows = nlohmann::json::parse(in);
   ASSERT_EQ(rows.size(), 10u);
+  // Every row names the host's CPU, the last column of the CSV (on lavapipe it did the work).
+  const std::string host = rows[0]["host_cpu"].get<std::string>();
+  EXPECT_FALSE(host.empty());
+  std::ifstream csv(dir + "/b.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u + 2 * 5);  // header + 2 limits x 5 methods
+  EXPECT_TRUE(lines[0].ends_with(",host_cpu")) << lines[0];
+  for (std::size_t i = 1; i < lines.size(); ++i) EXPECT_TRUE(lines[i].ends_with(",\"" + host + "\"")) << lines[i];
+  EXPECT_TRUE(contains(r.output, "host " + host + ";")) << r.output;
   std::map<std::pair<int, std::string>, nlohmann::json> by;
   for (const auto& row : rows) by[{row["iterations"].get<int>(), row["method"].get<std::string>()}] = row;
   auto at = [&](int limit, const std::string& method) { return by[{limit, method}]; };
