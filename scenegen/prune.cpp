@@ -81,6 +81,7 @@ struct Scratch {
   std::vector<std::uint8_t> keep;  // per position of the tree: kept in the sub-region
   std::vector<int> cand;           // an operator's operands (positions), in order
   std::vector<std::size_t> kept;
+  std::vector<int> out;            // the cell's tree as it is built
   explicit Scratch(std::size_t nodes) : tree(nodes) {}
 };
 
@@ -133,9 +134,11 @@ void select_operands(const ExprNode& n, double rho, Scratch& sc) {
   }
 }
 
-// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it.
+// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it, into
+// `result`, allocated once at its final size (the finest level has hundreds of thousands of cells).
 void prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
-           Scratch& sc, std::vector<int>& out, double* root_value) {
+           Scratch& sc, std::vector<int>& result, double* root_value) {
+  std::vector<int>& out = sc.out;
   sc.tree.link(e, tree);
   const double root = sc.tree.evaluate(e, s, tree, c);
   if (root_value) *root_value = root;
@@ -152,6 +155,7 @@ void prune(const Expression& e, const Scene& s, std::span<const int> tree, const
     select_operands(n, rho, sc);
   }
   sc.tree.unlink(tree);
+  result.assign(out.begin(), out.end());
 }
 
 std::uint64_t hash_list(std::span<const int> v) {
@@ -276,8 +280,12 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
       prune(expr_, scene, tree(parent), 0.5 * (lo + hi), rho, sc, lists[static_cast<std::size_t>(ci)],
             finest ? &root_values[static_cast<std::size_t>(ci)] : nullptr);
     });
+    // Neighbours along x mostly share a tree: compare with the previous cell's before hashing.
     std::vector<int> ids(static_cast<std::size_t>(count));
-    for (int ci = 0; ci < count; ++ci) ids[static_cast<std::size_t>(ci)] = intern(lists[static_cast<std::size_t>(ci)]);
+    for (int ci = 0; ci < count; ++ci) {
+      const auto c = static_cast<std::size_t>(ci);
+      ids[c] = ci > 0 && lists[c] == lists[c - 1] ? ids[c - 1] : intern(lists[c]);
+    }
     parent_tree = std::move(ids);
     parent_dims = dims;
     parent_shift = shift;
