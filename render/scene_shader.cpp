@@ -53,9 +53,11 @@ const char* scene_eval_name(SceneEval e) {
 SceneEval scene_eval(const SceneShader& s, bool prune, bool ground_truth, PruneMode mode) {
   if (prune && !ground_truth && s.prune) {
     if (mode == PruneMode::tape) return SceneEval::pruned;
-    if (!s.glsl.empty() && s.prune->guard_glsl.empty())
-      throw std::logic_error("scene_eval: guards requested, but the scene shader was built without them");
-    if (!s.prune->guard_glsl.empty()) return SceneEval::guarded;
+    if (!s.glsl.empty()) {  // guards exist only for inlined scenes; built on request (PruneOptions::guards)
+      if (s.prune->guard_glsl.empty())
+        throw std::logic_error("scene_eval: guards requested, but the scene shader was built without them");
+      return SceneEval::guarded;
+    }
   }
   return s.glsl.empty() ? SceneEval::full_tape : SceneEval::inline_glsl;
 }

@@ -35,7 +35,7 @@ struct PruneOptions {
   // primitives) ran 0.68-1.07 times as fast pruned, model 2 (24) 1.04 times (docs/pruning.md).
   int min_primitives = 20;
   // Also build the guards candidate (--prune-mode guards): the guarded inline code and the trees'
-  // masks. Only that mode uses them, and their build takes longer than the grid's on the paper scenes.
+  // masks. Only that mode uses them, and on paper model 8 the masks alone took longer than the grid.
   bool guards = false;
 };
 
