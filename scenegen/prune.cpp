@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -73,15 +74,33 @@ struct Linked {
     }
     return val[0];
   }
+
+  // The values alone (the build needs no colours), folded as Fold folds them.
+  double evaluate_values(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
+    for (std::size_t i = tree.size(); i-- > 0;) {
+      const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
+      if (n.op == ExprOp::leaf) {
+        val[i] = leaf_value(n, s, p);
+        continue;
+      }
+      int c = first_child[i];
+      double acc = val[static_cast<std::size_t>(c)];
+      for (c = next_sibling[static_cast<std::size_t>(c)]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
+        acc = fold_step(n.op, acc, val[static_cast<std::size_t>(c)], n.k);
+      val[i] = acc;
+    }
+    return val[0];
+  }
 };
 
-// Per-thread working memory of the build.
+// Per-thread working memory of the build, kept over its levels.
 struct Scratch {
   Linked tree;
   std::vector<std::uint8_t> keep;  // per position of the tree: kept in the sub-region
   std::vector<int> cand;           // an operator's operands (positions), in order
   std::vector<std::size_t> kept;
   std::vector<int> out;            // the cell's tree as it is built
+  std::vector<int> lists;          // the level's cell trees this thread built, one after the other
   explicit Scratch(std::size_t nodes) : tree(nodes) {}
 };
 
@@ -134,14 +153,12 @@ void select_operands(const ExprNode& n, double rho, Scratch& sc) {
   }
 }
 
-// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it, into
-// `result`, allocated once at its final size (the finest level has hundreds of thousands of cells).
-void prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
-           Scratch& sc, std::vector<int>& result, double* root_value) {
+// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it, which
+// sc.tree has linked, into sc.out; returns the value of the cell's tree at c.
+double prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
+             Scratch& sc) {
   std::vector<int>& out = sc.out;
-  sc.tree.link(e, tree);
-  const double root = sc.tree.evaluate(e, s, tree, c);
-  if (root_value) *root_value = root;
+  const double root = sc.tree.evaluate_values(e, s, tree, c);
   sc.keep.assign(tree.size(), 0);
   sc.keep[0] = 1;
   out.clear();
@@ -154,8 +171,7 @@ void prune(const Expression& e, const Scene& s, std::span<const int> tree, const
     for (int ch = sc.tree.first_child[i]; ch >= 0; ch = sc.tree.next_sibling[static_cast<std::size_t>(ch)]) sc.cand.push_back(ch);
     select_operands(n, rho, sc);
   }
-  sc.tree.unlink(tree);
-  result.assign(out.begin(), out.end());
+  return root;
 }
 
 std::uint64_t hash_list(std::span<const int> v) {
@@ -167,22 +183,21 @@ std::uint64_t hash_list(std::span<const int> v) {
   return h;
 }
 
-// Runs body(index, scratch) for index in [0, count) on every hardware thread.
+// Runs body(index, scratch) for index in [0, count), one thread per scratch.
 template <typename F>
-void parallel_for(int count, std::size_t nodes, F body) {
-  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 16u));
+void parallel_for(int count, std::vector<Scratch>& scratch, F body) {
+  const int chunk = std::clamp(count / (8 * static_cast<int>(scratch.size())), 1, 64);
   std::atomic<int> next{0};
-  auto work = [&] {
-    Scratch sc(nodes);
+  auto work = [&](Scratch& sc) {
     for (;;) {
-      const int begin = next.fetch_add(64);
+      const int begin = next.fetch_add(chunk);
       if (begin >= count) return;
-      for (int i = begin; i < std::min(count, begin + 64); ++i) body(i, sc);
+      for (int i = begin; i < std::min(count, begin + chunk); ++i) body(i, sc);
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
+  for (std::size_t t = 1; t < scratch.size(); ++t) pool.emplace_back(work, std::ref(scratch[t]));
+  work(scratch[0]);
   for (auto& t : pool) t.join();
 }
 
@@ -259,36 +274,72 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
   while ((longest + (1 << (levels - 1)) - 1) / (1 << (levels - 1)) > 4) ++levels;
   stats_.levels = levels;
 
+  // Each parent region's tree is linked once for all its sub-cells. A sub-cell that keeps all of its
+  // parent's tree has the parent's (a cell's tree is a subsequence of its parent's, so the same
+  // length means the same list): no copy, no hashing. The others are interned in cell order, so the
+  // trees' numbering does not depend on the threads.
+  struct CellList {
+    int tree = -1;  // a known tree (the parent's), or -1: `size` entries of scratch[thread].lists from `offset`
+    int thread = 0, size = 0;
+    std::size_t offset = 0;
+  };
+  std::vector<Scratch> scratch(std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)), Scratch(nodes));
   std::vector<int> parent_tree(1, 0);  // above the coarsest level: the full tree for the whole box
   glm::ivec3 parent_dims(1);
-  int parent_shift = 0;
   std::vector<double> root_values;
   for (int level = 0; level < levels; ++level) {
     const int shift = levels - 1 - level;
     const glm::ivec3 dims = (grid_.res + glm::ivec3((1 << shift) - 1)) / (1 << shift);
+    const glm::ivec3 ratio = level == 0 ? dims : glm::ivec3(2);  // sub-cells per parent along each axis
     const int count = dims.x * dims.y * dims.z;
     const bool finest = level == levels - 1;
-    std::vector<std::vector<int>> lists(static_cast<std::size_t>(count));
+    std::vector<CellList> lists(static_cast<std::size_t>(count));
     if (finest) root_values.assign(static_cast<std::size_t>(count), 0.0);
-    parallel_for(count, nodes, [&](int ci, Scratch& sc) {
-      const glm::ivec3 i(ci % dims.x, (ci / dims.x) % dims.y, ci / (dims.x * dims.y));
-      const glm::ivec3 pi = level == 0 ? glm::ivec3(0) : i >> (parent_shift - shift);
-      const int parent = parent_tree[static_cast<std::size_t>((pi.z * parent_dims.y + pi.y) * parent_dims.x + pi.x)];
-      const glm::dvec3 lo = grid_.lo + glm::dvec3(i << shift) * grid_.cell;
-      const glm::dvec3 hi = grid_.lo + glm::dvec3(glm::min((i + 1) << shift, grid_.res)) * grid_.cell;
-      const double rho = range_radius(grid_, 0.5 * glm::length(hi - lo));
-      prune(expr_, scene, tree(parent), 0.5 * (lo + hi), rho, sc, lists[static_cast<std::size_t>(ci)],
-            finest ? &root_values[static_cast<std::size_t>(ci)] : nullptr);
+    for (std::size_t t = 0; t < scratch.size(); ++t) scratch[t].lists.clear();
+    const int parents = parent_dims.x * parent_dims.y * parent_dims.z;
+    parallel_for(parents, scratch, [&](int pi, Scratch& sc) {
+      const int parent = parent_tree[static_cast<std::size_t>(pi)];
+      const std::span<const int> ptree = tree(parent);
+      const glm::ivec3 pc(pi % parent_dims.x, (pi / parent_dims.x) % parent_dims.y, pi / (parent_dims.x * parent_dims.y));
+      const glm::ivec3 first = pc * ratio, last = glm::min(first + ratio, dims);
+      const int thread = static_cast<int>(&sc - scratch.data());
+      sc.tree.link(expr_, ptree);
+      for (int z = first.z; z < last.z; ++z)
+        for (int y = first.y; y < last.y; ++y)
+          for (int x = first.x; x < last.x; ++x) {
+            const glm::ivec3 i(x, y, z);
+            const auto ci = static_cast<std::size_t>((z * dims.y + y) * dims.x + x);
+            const glm::dvec3 lo = grid_.lo + glm::dvec3(i << shift) * grid_.cell;
+            const glm::dvec3 hi = grid_.lo + glm::dvec3(glm::min((i + 1) << shift, grid_.res)) * grid_.cell;
+            const double rho = range_radius(grid_, 0.5 * glm::length(hi - lo));
+            const double root = prune(expr_, scene, ptree, 0.5 * (lo + hi), rho, sc);
+            if (finest) root_values[ci] = root;
+            if (sc.out.size() == ptree.size()) {
+              lists[ci].tree = parent;
+            } else {
+              lists[ci] = {-1, thread, static_cast<int>(sc.out.size()), sc.lists.size()};
+              sc.lists.insert(sc.lists.end(), sc.out.begin(), sc.out.end());
+            }
+          }
+      sc.tree.unlink(ptree);
     });
     // Neighbours along x mostly share a tree: compare with the previous cell's before hashing.
+    auto list = [&](const CellList& c) {
+      return std::span<const int>(scratch[static_cast<std::size_t>(c.thread)].lists.data() + c.offset, static_cast<std::size_t>(c.size));
+    };
     std::vector<int> ids(static_cast<std::size_t>(count));
-    for (int ci = 0; ci < count; ++ci) {
-      const auto c = static_cast<std::size_t>(ci);
-      ids[c] = ci > 0 && lists[c] == lists[c - 1] ? ids[c - 1] : intern(lists[c]);
+    for (std::size_t c = 0; c < ids.size(); ++c) {
+      const CellList& l = lists[c];
+      if (l.tree >= 0) {
+        ids[c] = l.tree;
+      } else {
+        const std::span<const int> own = list(l);
+        const bool same = c > 0 && lists[c - 1].tree < 0 && std::ranges::equal(own, list(lists[c - 1]));
+        ids[c] = same ? ids[c - 1] : intern(own);
+      }
     }
     parent_tree = std::move(ids);
     parent_dims = dims;
-    parent_shift = shift;
   }
   cell_tree_ = std::move(parent_tree);
 

@@ -214,14 +214,29 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   // The programs of the trees the cells use (all of them, or only the full one), one after the other.
   const int trees = unpruned ? 1 : ps.trees();
   std::vector<Instruction> programs;
+  programs.reserve(unpruned ? e.nodes.size() : ps.stats().tree_entries);  // at most one per node
   std::vector<std::size_t> program_start(static_cast<std::size_t>(trees) + 1, 0);
   Program program(e);
   for (int t = 0; t < trees; ++t) {
-    program.build(ps.tree(t));
-    programs.insert(programs.end(), program.instructions().begin(), program.instructions().end());
+    const std::span<const int> tree = ps.tree(t);
+    if (L.flat_min && tree.size() > 1) {
+      // One min over leaves (most large scenes: particles, lattices): the program is the kept leaves
+      // in order, each after the first merged with the min, which is what Program builds.
+      for (std::size_t i = 1; i < tree.size(); ++i) {
+        Instruction ins;
+        ins.leaf = tree[i];
+        if (i > 1) ins.merges[ins.merge_count++] = tree[0];
+        programs.push_back(ins);
+      }
+      L.stack = std::max(L.stack, tree.size() > 2 ? 2 : 1);
+      if (tree.size() > 2) L.merges = std::max(L.merges, 1);
+    } else {
+      program.build(tree);
+      programs.insert(programs.end(), program.instructions().begin(), program.instructions().end());
+      L.stack = std::max(L.stack, program.depth());
+      for (const auto& ins : program.instructions()) L.merges = std::max(L.merges, ins.merge_count);
+    }
     program_start[static_cast<std::size_t>(t) + 1] = programs.size();
-    L.stack = std::max(L.stack, program.depth());
-    for (const auto& ins : program.instructions()) L.merges = std::max(L.merges, ins.merge_count);
   }
 
   // The layout: texels 0 and 1 always, then what the scene needs.
