@@ -4,6 +4,7 @@
 #include <cmath>
 #include <bit>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -211,33 +212,38 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   L.spheres = L.flat_min && !affine && !scaled && !negated && L.kinds == std::vector<NodeKind>{NodeKind::sphere};
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
 
-  // The programs of the trees the cells use (all of them, or only the full one), one after the other.
+  // The programs of the trees the cells use (all of them, or only the full one), one after the
+  // other. For a scene that is one min over leaves (particles, lattices: most large scenes) a tree's
+  // program is implied by the tree, its kept leaves in order, each after the first merged with the
+  // min (which is what Program builds), and is not stored.
   const int trees = unpruned ? 1 : ps.trees();
+  const bool implied = L.flat_min;
   std::vector<Instruction> programs;
-  programs.reserve(unpruned ? e.nodes.size() : ps.stats().tree_entries);  // at most one per node
   std::vector<std::size_t> program_start(static_cast<std::size_t>(trees) + 1, 0);
   Program program(e);
   for (int t = 0; t < trees; ++t) {
     const std::span<const int> tree = ps.tree(t);
-    if (L.flat_min && tree.size() > 1) {
-      // One min over leaves (most large scenes: particles, lattices): the program is the kept leaves
-      // in order, each after the first merged with the min, which is what Program builds.
-      for (std::size_t i = 1; i < tree.size(); ++i) {
-        Instruction ins;
-        ins.leaf = tree[i];
-        if (i > 1) ins.merges[ins.merge_count++] = tree[0];
-        programs.push_back(ins);
-      }
-      L.stack = std::max(L.stack, tree.size() > 2 ? 2 : 1);
-      if (tree.size() > 2) L.merges = std::max(L.merges, 1);
-    } else {
-      program.build(tree);
-      programs.insert(programs.end(), program.instructions().begin(), program.instructions().end());
-      L.stack = std::max(L.stack, program.depth());
-      for (const auto& ins : program.instructions()) L.merges = std::max(L.merges, ins.merge_count);
+    const auto ti = static_cast<std::size_t>(t);
+    if (implied) {
+      program_start[ti + 1] = program_start[ti] + (tree.size() > 1 ? tree.size() - 1 : 1);
+      if (tree.size() > 2) L.stack = std::max(L.stack, 2), L.merges = std::max(L.merges, 1);
+      continue;
     }
-    program_start[static_cast<std::size_t>(t) + 1] = programs.size();
+    program.build(tree);
+    programs.insert(programs.end(), program.instructions().begin(), program.instructions().end());
+    L.stack = std::max(L.stack, program.depth());
+    for (const auto& ins : program.instructions()) L.merges = std::max(L.merges, ins.merge_count);
+    program_start[ti + 1] = programs.size();
   }
+  const std::size_t total = program_start.back();
+  auto instruction = [&](int t, std::size_t k) {
+    if (!implied) return programs[program_start[static_cast<std::size_t>(t)] + k];
+    const std::span<const int> tree = ps.tree(t);
+    Instruction ins;
+    ins.leaf = tree.size() == 1 ? tree[0] : tree[k + 1];
+    if (k > 0) ins.merges[ins.merge_count++] = tree[0];
+    return ins;
+  };
 
   // The layout: texels 0 and 1 always, then what the scene needs.
   L.stack = std::max(L.stack, 2);  // a merge reads two slots
@@ -251,58 +257,75 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   if (!s.root().uniform_color) L.color_texel = next++;
   L.stride = next;
 
-  // Encode.
+  // Encode. Tree t's instructions are texels from first[t] on, stride texels each, so the trees are
+  // encoded on every hardware thread.
   std::vector<std::uint32_t> first(static_cast<std::size_t>(trees)), count(static_cast<std::size_t>(trees));
-  bool merge_only = false;
-  auto texel = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint32_t w) {
-    tape.texels.insert(tape.texels.end(), {x, y, z, w});
-  };
-  tape.texels.reserve(4 * programs.size() * static_cast<std::size_t>(L.stride));
   for (int t = 0; t < trees; ++t) {
-    const std::size_t begin = program_start[static_cast<std::size_t>(t)], end = program_start[static_cast<std::size_t>(t) + 1];
-    first[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(tape.texel_count());
-    count[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(end - begin);
-    for (std::size_t pi = begin; pi < end; ++pi) {
-      const Instruction& ins = programs[pi];
-      std::uint32_t ctrl = static_cast<std::uint32_t>(ins.merge_count) << QT_TAPE_MERGES_SHIFT;
-      merge_only = merge_only || ins.leaf < 0;
-      for (int j = 0; j < ins.merge_count; ++j)
-        ctrl |= op_code(e.nodes[static_cast<std::size_t>(ins.merges[j])].op) << (QT_TAPE_OPS + 2 * static_cast<std::uint32_t>(j));
-      if (ins.reset) ctrl |= 1u << QT_TAPE_RESET_BIT;
-      const ExprNode* leaf = ins.leaf >= 0 ? &e.nodes[static_cast<std::size_t>(ins.leaf)] : nullptr;
-      KindParams kp;
-      double bias = 0.0;
-      if (leaf) {
-        const Node& src = s.nodes[static_cast<std::size_t>(leaf->source)];
-        kp = params(src);
-        const auto code = std::find(L.kinds.begin(), L.kinds.end(), src.kind) - L.kinds.begin() + 1;
-        ctrl |= static_cast<std::uint32_t>(code) | static_cast<std::uint32_t>(kp.axis) << QT_TAPE_AXIS_SHIFT;
-        if (!L.texel2 && leaf->scale < 0) ctrl |= 1u << QT_TAPE_NEGATE_BIT;
-        // A plane's offset joins the bias: scale (n.q - d) + bias = scale n.q + (bias - scale d).
-        bias = src.kind == NodeKind::plane ? leaf->bias - leaf->scale * kp.p[3] : leaf->bias;
-      }
-      auto k = [&](int j) { return j < ins.merge_count ? bits(e.nodes[static_cast<std::size_t>(ins.merges[j])].k) : 0u; };
-      const glm::dvec3 o = leaf ? leaf->offset : glm::dvec3(0.0);
-      if (L.spheres) {
-        // (|p + o| - r) + bias = |p + o| - (r - bias)
-        texel(bits(o.x), bits(o.y), bits(o.z), bits(kp.p[0] - bias));
-      } else {
-        texel(ctrl, bits(o.x), bits(o.y), bits(o.z));
-        texel(bits(kp.p[0]), bits(kp.p[1]), bits(kp.p[2]), bits(bias));
-      }
-      if (L.texel2) texel(leaf ? bits(leaf->scale) : 0u, 0u, k(0), k(1));
-      if (L.linear_texel >= 0) {
-        const glm::dmat3 m = leaf ? leaf->linear : glm::dmat3(1.0);
-        for (int row = 0; row < 3; ++row) texel(bits(m[0][row]), bits(m[1][row]), bits(m[2][row]), 0u);
-      }
-      if (L.k_texel >= 0) texel(k(2), k(3), k(4), k(5));
-      if (L.color_texel >= 0) {
-        const glm::dvec3 c = leaf ? leaf->color : glm::dvec3(0.0);
-        texel(bits(c.x), bits(c.y), bits(c.z), 0u);
+    const auto ti = static_cast<std::size_t>(t);
+    first[ti] = static_cast<std::uint32_t>(program_start[ti] * static_cast<std::size_t>(L.stride));
+    count[ti] = static_cast<std::uint32_t>(program_start[ti + 1] - program_start[ti]);
+  }
+  const bool merge_only = std::any_of(programs.begin(), programs.end(), [](const Instruction& ins) { return ins.leaf < 0; });
+  tape.instructions = total;
+  tape.texels.resize(4 * total * static_cast<std::size_t>(L.stride));
+  auto encode = [&](int tree_begin, int tree_end) {
+    for (int t = tree_begin; t < tree_end; ++t) {
+      std::uint32_t* word = &tape.texels[4 * static_cast<std::size_t>(first[static_cast<std::size_t>(t)])];
+      auto texel = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint32_t w) {
+        word[0] = x, word[1] = y, word[2] = z, word[3] = w;
+        word += 4;
+      };
+      for (std::size_t n = 0; n < count[static_cast<std::size_t>(t)]; ++n) {
+        const Instruction ins = instruction(t, n);
+        std::uint32_t ctrl = static_cast<std::uint32_t>(ins.merge_count) << QT_TAPE_MERGES_SHIFT;
+        for (int j = 0; j < ins.merge_count; ++j)
+          ctrl |= op_code(e.nodes[static_cast<std::size_t>(ins.merges[j])].op) << (QT_TAPE_OPS + 2 * static_cast<std::uint32_t>(j));
+        if (ins.reset) ctrl |= 1u << QT_TAPE_RESET_BIT;
+        const ExprNode* leaf = ins.leaf >= 0 ? &e.nodes[static_cast<std::size_t>(ins.leaf)] : nullptr;
+        KindParams kp;
+        double bias = 0.0;
+        if (leaf) {
+          const Node& src = s.nodes[static_cast<std::size_t>(leaf->source)];
+          kp = params(src);
+          const auto code = std::find(L.kinds.begin(), L.kinds.end(), src.kind) - L.kinds.begin() + 1;
+          ctrl |= static_cast<std::uint32_t>(code) | static_cast<std::uint32_t>(kp.axis) << QT_TAPE_AXIS_SHIFT;
+          if (!L.texel2 && leaf->scale < 0) ctrl |= 1u << QT_TAPE_NEGATE_BIT;
+          // A plane's offset joins the bias: scale (n.q - d) + bias = scale n.q + (bias - scale d).
+          bias = src.kind == NodeKind::plane ? leaf->bias - leaf->scale * kp.p[3] : leaf->bias;
+        }
+        auto k = [&](int j) { return j < ins.merge_count ? bits(e.nodes[static_cast<std::size_t>(ins.merges[j])].k) : 0u; };
+        const glm::dvec3 o = leaf ? leaf->offset : glm::dvec3(0.0);
+        if (L.spheres) {
+          // (|p + o| - r) + bias = |p + o| - (r - bias)
+          texel(bits(o.x), bits(o.y), bits(o.z), bits(kp.p[0] - bias));
+        } else {
+          texel(ctrl, bits(o.x), bits(o.y), bits(o.z));
+          texel(bits(kp.p[0]), bits(kp.p[1]), bits(kp.p[2]), bits(bias));
+        }
+        if (L.texel2) texel(leaf ? bits(leaf->scale) : 0u, 0u, k(0), k(1));
+        if (L.linear_texel >= 0) {
+          const glm::dmat3 m = leaf ? leaf->linear : glm::dmat3(1.0);
+          for (int row = 0; row < 3; ++row) texel(bits(m[0][row]), bits(m[1][row]), bits(m[2][row]), 0u);
+        }
+        if (L.k_texel >= 0) texel(k(2), k(3), k(4), k(5));
+        if (L.color_texel >= 0) {
+          const glm::dvec3 c = leaf ? leaf->color : glm::dvec3(0.0);
+          texel(bits(c.x), bits(c.y), bits(c.z), 0u);
+        }
       }
     }
-    tape.instructions += end - begin;
-  }
+  };
+  // Split the trees into runs of about equal instruction counts, one per thread.
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 16);
+  std::vector<int> split(threads + 1, trees);
+  split[0] = 0;
+  for (std::size_t c = 1; c < threads; ++c)
+    split[c] = static_cast<int>(std::lower_bound(program_start.begin(), program_start.end() - 1, c * total / threads) -
+                                program_start.begin());
+  std::vector<std::thread> pool;
+  for (std::size_t c = 1; c < threads; ++c) pool.emplace_back(encode, split[c], split[c + 1]);
+  encode(split[0], split[1]);
+  for (auto& t : pool) t.join();
 
   // The cell table: every grid cell, then the full expression.
   const PruneGrid& g = ps.grid();
