@@ -57,37 +57,30 @@ struct Linked {
     for (int id : tree) pos_of[static_cast<std::size_t>(id)] = -1;
   }
 
-  // Values (and colours) of every node of the linked tree at p; returns the root's.
+  // Values of every node of the linked tree at p, and with Colors their colours (the build needs
+  // none); returns the root's value.
+  template <bool Colors>
   double evaluate(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
     for (std::size_t i = tree.size(); i-- > 0;) {
       const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
       if (n.op == ExprOp::leaf) {
         val[i] = leaf_value(n, s, p);
-        col[i] = n.color;
+        if constexpr (Colors) col[i] = n.color;
         continue;
       }
-      Fold fold(n);
-      for (int c = first_child[i]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
-        fold.add(val[static_cast<std::size_t>(c)], col[static_cast<std::size_t>(c)]);
-      val[i] = fold.value();
-      col[i] = fold.color();
-    }
-    return val[0];
-  }
-
-  // The values alone (the build needs no colours), folded as Fold folds them.
-  double evaluate_values(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
-    for (std::size_t i = tree.size(); i-- > 0;) {
-      const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
-      if (n.op == ExprOp::leaf) {
-        val[i] = leaf_value(n, s, p);
-        continue;
+      if constexpr (Colors) {
+        Fold fold(n);
+        for (int c = first_child[i]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
+          fold.add(val[static_cast<std::size_t>(c)], col[static_cast<std::size_t>(c)]);
+        val[i] = fold.value();
+        col[i] = fold.color();
+      } else {  // Fold's value without its colour selector
+        int c = first_child[i];
+        double acc = val[static_cast<std::size_t>(c)];
+        for (c = next_sibling[static_cast<std::size_t>(c)]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
+          acc = fold_step(n.op, acc, val[static_cast<std::size_t>(c)], n.k);
+        val[i] = acc;
       }
-      int c = first_child[i];
-      double acc = val[static_cast<std::size_t>(c)];
-      for (c = next_sibling[static_cast<std::size_t>(c)]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
-        acc = fold_step(n.op, acc, val[static_cast<std::size_t>(c)], n.k);
-      val[i] = acc;
     }
     return val[0];
   }
@@ -158,7 +151,7 @@ void select_operands(const ExprNode& n, double rho, Scratch& sc) {
 double prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
              Scratch& sc) {
   std::vector<int>& out = sc.out;
-  const double root = sc.tree.evaluate_values(e, s, tree, c);
+  const double root = sc.tree.evaluate<false>(e, s, tree, c);
   sc.keep.assign(tree.size(), 0);
   sc.keep[0] = 1;
   out.clear();
@@ -369,7 +362,7 @@ double PrunedScene::sdf_and_color(const glm::dvec3& p, glm::dvec3* color) const 
   if (!linked || linked->pos_of.size() != expr_.nodes.size()) linked = std::make_unique<Linked>(expr_.nodes.size());
   const auto t = tree(tree_at(p));
   linked->link(expr_, t);
-  const double v = linked->evaluate(expr_, *scene_, t, p);
+  const double v = linked->evaluate<true>(expr_, *scene_, t, p);
   if (color) *color = linked->col[0];
   linked->unlink(t);
   return v;
