@@ -119,7 +119,15 @@ vec3 surface_normal(vec3 p, float h, vec3 view_dir) {
 }
 
 void main() {
-    uvec2 pixel = params.image.zw + gl_GlobalInvocationID.xy;
+    // Consecutive invocations cover a compact block of pixels, not a row: lavapipe runs 8 of them as
+    // the lanes of one SIMD group, whose loops last as long as their slowest lane, and rays of a
+    // 4 x 2 block agree more in their step counts and cells than rays of an 8 x 1 row.
+    const uint blocks_x = QT_RENDER_GROUP_X / QT_RENDER_BLOCK_X;
+    const uint block_size = QT_RENDER_BLOCK_X * QT_RENDER_BLOCK_Y;
+    uint block = gl_LocalInvocationIndex / block_size, lane = gl_LocalInvocationIndex % block_size;
+    uvec2 local = uvec2(block % blocks_x, block / blocks_x) * uvec2(QT_RENDER_BLOCK_X, QT_RENDER_BLOCK_Y) +
+                  uvec2(lane % QT_RENDER_BLOCK_X, lane / QT_RENDER_BLOCK_X);
+    uvec2 pixel = params.image.zw + gl_WorkGroupID.xy * uvec2(QT_RENDER_GROUP_X, QT_RENDER_GROUP_Y) + local;
     if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
     ivec2 texel = ivec2(pixel);
 
