@@ -88,6 +88,7 @@ struct FieldRayChunk {
 #define QT_FIELD_BINDING_IMAGE 0   // rgba32f 3D storage image: the field, (d, n) then (d, (2 + k) n)
 #define QT_FIELD_BINDING_K_BITS 1  // storage buffer of uint: per grid point, the running min of k (ordered bits)
 #define QT_FIELD_BINDING_PARAMS 2  // uniform buffer FieldParams
+#define QT_FIELD_BINDING_RAYS 3    // uniform texel buffer of rgba32f: the rays' directions (xyz), in the order traced
 #define QT_FIELD_GROUP_SIZE 64     // invocations per work group along x, in every pass
 
 // Tracer constants, as specialization constants (constant_id).

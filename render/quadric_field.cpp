@@ -30,6 +30,58 @@ FieldLayout field_layout(const scene::Aabb& box, std::uint32_t resolution) {
 
 namespace {
 
+// Position of cell (x, y) along the Hilbert curve that fills a 2^16 x 2^16 grid.
+std::uint64_t hilbert_index(std::uint32_t x, std::uint32_t y) {
+  constexpr std::uint32_t n = 1u << 16;
+  std::uint64_t d = 0;
+  for (std::uint32_t s = n / 2; s > 0; s /= 2) {
+    const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += std::uint64_t(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0) {  // rotate the quadrant so that the curve's sub-curves join
+      if (rx == 1) {
+        x = n - 1 - x;
+        y = n - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+// The octahedral map of a unit vector onto [0, 2^16)^2: the octahedron |x| + |y| + |z| = 1, its lower
+// half folded out over the upper half's square.
+glm::uvec2 octahedral_cell(const glm::dvec3& v) {
+  const double s = std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+  glm::dvec2 a(v.x / s, v.y / s);
+  if (v.z < 0) {
+    const auto sign = [](double x) { return x < 0 ? -1.0 : 1.0; };
+    a = glm::dvec2((1 - std::abs(a.y)) * sign(a.x), (1 - std::abs(a.x)) * sign(a.y));
+  }
+  const auto cell = [](double x) { return std::uint32_t(std::clamp((x + 1) * 0.5 * 65536.0, 0.0, 65535.0)); };
+  return {cell(a.x), cell(a.y)};
+}
+
+}  // namespace
+
+std::vector<glm::vec4> field_ray_directions(std::uint32_t rays) {
+  std::vector<glm::dvec3> v(rays);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(rays);
+  for (std::uint32_t i = 0; i < rays; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / rays, rho = std::sqrt(std::max(1.0 - z * z, 0.0));
+    const double phi = i * 2.39996322972865332;  // the golden angle, pi (3 - sqrt 5)
+    v[i] = glm::dvec3(rho * std::cos(phi), rho * std::sin(phi), z);
+    const glm::uvec2 c = octahedral_cell(v[i]);
+    order[i] = {hilbert_index(c.x, c.y), i};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<glm::vec4> out;
+  out.reserve(rays);
+  for (const auto& [key, i] : order) out.emplace_back(glm::vec3(v[i]), 0.0f);
+  return out;
+}
+
+namespace {
+
 gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
   gpu::FieldParams p{};
   p.lo = {float(l.lo.x), float(l.lo.y), float(l.lo.z), float(l.cell)};
@@ -54,7 +106,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   PipelineDesc desc;
   desc.bindings = {{QT_FIELD_BINDING_IMAGE, vk::DescriptorType::eStorageImage},
                    {QT_FIELD_BINDING_K_BITS, vk::DescriptorType::eStorageBuffer},
-                   {QT_FIELD_BINDING_PARAMS, vk::DescriptorType::eUniformBuffer}};
+                   {QT_FIELD_BINDING_PARAMS, vk::DescriptorType::eUniformBuffer},
+                   {QT_FIELD_BINDING_RAYS, vk::DescriptorType::eUniformTexelBuffer}};
   std::unique_ptr<SceneBuffers> buffers;
   if (eval != SceneEval::inline_glsl) {
     SceneBuffers::add_bindings(desc);
@@ -110,12 +163,18 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     });
     return stamps.ms(0, 1);
   };
-  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const FieldLayout& l, std::uint32_t rays,
-                 const FieldProgress* report) {
+  const auto directions = [&](std::uint32_t rays) {
+    const auto v = field_ray_directions(rays);
+    return TexelBuffer(ctx, std::as_bytes(std::span(v)), vk::Format::eR32G32B32A32Sfloat, sizeof(glm::vec4));
+  };
+  const TexelBuffer warm_rays = directions(1), ray_dirs = directions(settings.rays);
+  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const TexelBuffer& dirs, const FieldLayout& l,
+                 std::uint32_t rays, const FieldProgress* report) {
     for (auto* p : {passes.init.get(), passes.rays.get(), passes.finish.get()}) {
       p->set_storage_image(QT_FIELD_BINDING_IMAGE, img);
       p->set_storage_buffer(QT_FIELD_BINDING_K_BITS, bits);
       p->set_uniform_buffer(QT_FIELD_BINDING_PARAMS, ubo);
+      p->set_texel_buffer(QT_FIELD_BINDING_RAYS, dirs);
       if (buffers) buffers->bind(*p);
     }
     const auto points = std::uint32_t(l.points());
@@ -139,8 +198,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     ms += timed([&](vk::CommandBuffer cb) { passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1); });
     return ms;
   };
-  run(warm_image, warm_bits, warm_params, tiny, 1, nullptr);
-  stats_.gpu_ms = run(*image_, k_bits, *params_, layout_, settings.rays, &progress);
+  run(warm_image, warm_bits, warm_params, warm_rays, tiny, 1, nullptr);
+  stats_.gpu_ms = run(*image_, k_bits, *params_, ray_dirs, layout_, settings.rays, &progress);
 }
 
 QuadricField::~QuadricField() = default;

@@ -2,13 +2,14 @@
 // Builds the quadric field (paper Sec. 5) in three passes, chosen by a define:
 //   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
 //                         (central differences), stored as (d, n); the k accumulator is reset.
-//   QT_FIELD_PASS_RAYS    one invocation per (ray, grid point), x fastest: sphere-trace the ray from p_c; at a hit,
+//   QT_FIELD_PASS_RAYS    one invocation per (grid point, ray), rays fastest: sphere-trace the ray from p_c; at a hit,
 //                         solve for the k of the quadric through the hit (quadric_k_for_point) and
 //                         take the minimum over the point's rays with an atomic min on an
 //                         order-preserving integer encoding of the float.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
-// code's latitude-longitude grid, which crowds its poles.
+// code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
+// sphere (render::field_ray_directions) in the texel buffer qt_field_rays.
 // Rays that leave the box without a hit add no constraint (the box holds the whole solid). A ray that
 // runs out of steps, or a hit that no k in [-1, 1] keeps out of the empty side, makes the grid
 // point's quadric unusable (its stored distance is still used). Grid points none of whose rays hit
@@ -30,6 +31,7 @@ layout(set = 0, binding = QT_FIELD_BINDING_PARAMS, std140) uniform FieldUniform 
 #ifdef QT_FIELD_PASS_RAYS
 layout(push_constant) uniform RayChunk { FieldRayChunk chunk; };
 #endif
+layout(set = 0, binding = QT_FIELD_BINDING_RAYS) uniform samplerBuffer qt_field_rays;
 
 // Order-preserving map of floats to uints: a < b  <=>  ordered(a) < ordered(b).
 uint ordered(float f) {
@@ -71,26 +73,21 @@ void main() {
     k_bits[linear_index(i)] = ordered(ok ? K_NO_HIT : K_INVALID);
 
 #elif defined(QT_FIELD_PASS_RAYS)
-    // Neighbouring invocations trace the same direction from neighbouring grid points along x:
-    // parallel rays meet the same surfaces after similar numbers of steps, and with pruning they
-    // pass through nearby cells, so a SIMD group's lanes stay together (measured: docs/pruning.md).
-    uint local_ray = gl_GlobalInvocationID.x / field_params.res.x;
-    if (local_ray >= chunk.ray_count) return;
-    uint ray = chunk.first_ray + local_ray;
-    uvec3 i = uvec3(gl_GlobalInvocationID.x % field_params.res.x, gl_GlobalInvocationID.y,
+    // Neighbouring invocations trace neighbouring directions (qt_field_rays lists them along a
+    // curve over the sphere) from one grid point: their rays start in one place and stay close,
+    // so they meet the same surfaces after similar numbers of steps and, with pruning, pass
+    // through the same cells, and a SIMD group's lanes stay together (docs/quadric-math.md).
+    uint local_ray = gl_GlobalInvocationID.x % chunk.ray_count;
+    uvec3 i = uvec3(gl_GlobalInvocationID.x / chunk.ray_count, gl_GlobalInvocationID.y,
                     chunk.first_z + gl_GlobalInvocationID.z);
-    uint rays = field_params.res.w;
+    if (i.x >= field_params.res.x) return;
     vec4 texel = imageLoad(field_image, ivec3(i));
     vec3 n = texel.yzw;
     if (dot(n, n) < 0.25) return;  // no axis: already invalid
     float d = texel.x;
     vec3 pc = field_point(i);
 
-    // Fibonacci sphere direction.
-    float z = 1.0 - 2.0 * (float(ray) + 0.5) / float(rays);
-    float rho = sqrt(max(1.0 - z * z, 0.0));
-    float phi = float(ray) * 2.39996322972865332;  // golden angle
-    vec3 v = vec3(rho * cos(phi), rho * sin(phi), z);
+    vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + local_ray)).xyz;
 
     // Exit from the grid's box (pc is inside it).
     vec3 lo = field_params.lo.xyz, hi = lo + vec3(field_params.res.xyz) * field_params.lo.w;
