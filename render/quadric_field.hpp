@@ -30,7 +30,8 @@ FieldLayout field_layout(const scene::Aabb& scene_box, std::uint32_t resolution)
 // The directions of the build's rays from each grid point: `rays` points of a Fibonacci sphere
 // (z = 1 - 2 (i + 1/2) / rays, azimuth i times the golden angle), listed along a Hilbert curve over
 // their octahedral map. Consecutive entries are neighbouring directions, and the ray pass traces
-// consecutive entries from one grid point in neighbouring invocations (docs/quadric-math.md).
+// consecutive entries from one grid point in neighbouring invocations (docs/tracers.md, "The
+// field's rays in SIMD groups").
 std::vector<glm::vec4> field_ray_directions(std::uint32_t rays);
 
 struct FieldBuildStats {

@@ -76,7 +76,8 @@ void main() {
     // Neighbouring invocations trace neighbouring directions (qt_field_rays lists them along a
     // curve over the sphere) from one grid point: their rays start in one place and stay close,
     // so they meet the same surfaces after similar numbers of steps and, with pruning, pass
-    // through the same cells, and a SIMD group's lanes stay together (docs/quadric-math.md).
+    // through the same cells, and a SIMD group's lanes stay together (docs/tracers.md, "The field's
+    // rays in SIMD groups").
     uint local_ray = gl_GlobalInvocationID.x % chunk.ray_count;
     uvec3 i = uvec3(gl_GlobalInvocationID.x / chunk.ray_count, gl_GlobalInvocationID.y,
                     chunk.first_z + gl_GlobalInvocationID.z);

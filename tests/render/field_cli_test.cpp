@@ -180,6 +180,46 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
   EXPECT_GT(in_e_without_margin, 0u);
 }
 
+// The build's ray directions: exactly the Fibonacci sphere (each direction once), listed so that
+// consecutive entries, which neighbouring invocations trace, are neighbouring directions.
+TEST(FieldRays, AreTheFibonacciSphereWithNeighboursNextToEachOther) {
+  const std::uint32_t rays = 4900;
+  std::vector<glm::vec3> listed;
+  for (const glm::vec4& v : render::field_ray_directions(rays)) {
+    EXPECT_EQ(v.w, 0.0f);
+    listed.emplace_back(v);
+  }
+  ASSERT_EQ(listed.size(), rays);
+  std::vector<glm::vec3> fibonacci;
+  for (std::uint32_t ray = 0; ray < rays; ++ray) {
+    const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
+    const double phi = ray * 2.39996322972865332;
+    fibonacci.emplace_back(glm::dvec3(rho * std::cos(phi), rho * std::sin(phi), z));
+  }
+  const auto angle = [](const glm::vec3& a, const glm::vec3& b) {
+    return std::acos(std::clamp(double(glm::dot(glm::dvec3(a), glm::dvec3(b))), -1.0, 1.0));
+  };
+  const auto mean_step = [&](const std::vector<glm::vec3>& v) {
+    double sum = 0;
+    for (std::size_t i = 1; i < v.size(); ++i) sum += angle(v[i - 1], v[i]);
+    return sum / double(v.size() - 1);
+  };
+  const double in_index_order = mean_step(fibonacci), in_listed_order = mean_step(listed);
+  // The spacing of n points spread evenly over the sphere is about sqrt(4 pi / n) = 0.051 rad.
+  const double spacing = std::sqrt(4 * 3.14159265358979 / rays);
+  std::printf("  mean angle between consecutive rays: %.4f rad listed, %.4f rad in index order (spacing %.4f)\n",
+              in_listed_order, in_index_order, spacing);
+  EXPECT_LT(in_listed_order, 2 * spacing);
+  EXPECT_GT(in_index_order, 20 * spacing);
+  const auto less = [](const glm::vec3& a, const glm::vec3& b) {
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+  };
+  auto sorted = listed;
+  std::sort(sorted.begin(), sorted.end(), less);
+  std::sort(fibonacci.begin(), fibonacci.end(), less);
+  EXPECT_TRUE(sorted == fibonacci) << "the listed directions are not the Fibonacci sphere's";
+}
+
 TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
   const auto dir = test::temp_dir("field-bad");
   const std::string scene = kScenes + "/spheres.json";
