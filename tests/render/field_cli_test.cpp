@@ -131,6 +131,14 @@ TEST_F(FieldCli, ExrChannelsEqualTheFieldTheRendererUses) {
     }
 }
 
+// Ray `ray` of the build's `rays` directions, written here from the definition (a Fibonacci sphere:
+// z = 1 - 2 (ray + 1/2) / rays, azimuth ray times the golden angle), independently of the renderer.
+glm::dvec3 fibonacci_direction(std::uint32_t ray, std::uint32_t rays) {
+  const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
+  const double phi = ray * 2.39996322972865332;
+  return {rho * std::cos(phi), rho * std::sin(phi), z};
+}
+
 // The CPU side test of `--verify` and the GPU build agree on what the decoded quadrics mean (axis,
 // unit, sides): the build's own rays, replayed on the CPU in double (the same Fibonacci directions,
 // sphere tracing with |sdf| to the build's hit tolerance), hit the surface only outside E(k). Without
@@ -155,9 +163,7 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
     const glm::dvec3 pc = render::field_position(l, gi);
     const double unit = render::field_unit(l, settings.field, p.d);
     for (std::uint32_t ray = 0; ray < rays; ++ray) {
-      const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
-      const double phi = ray * 2.39996322972865332;
-      const glm::dvec3 v(rho * std::cos(phi), rho * std::sin(phi), z);
+      const glm::dvec3 v = fibonacci_direction(ray, rays);
       const glm::dvec3 t_far = glm::max((lo - pc) / v, (hi - pc) / v);
       const double t_exit = std::min({t_far.x, t_far.y, t_far.z});
       double t = 0;
@@ -191,11 +197,7 @@ TEST(FieldRays, AreTheFibonacciSphereWithNeighboursNextToEachOther) {
   }
   ASSERT_EQ(listed.size(), rays);
   std::vector<glm::vec3> fibonacci;
-  for (std::uint32_t ray = 0; ray < rays; ++ray) {
-    const double z = 1.0 - 2.0 * (ray + 0.5) / rays, rho = std::sqrt(std::max(1 - z * z, 0.0));
-    const double phi = ray * 2.39996322972865332;
-    fibonacci.emplace_back(glm::dvec3(rho * std::cos(phi), rho * std::sin(phi), z));
-  }
+  for (std::uint32_t ray = 0; ray < rays; ++ray) fibonacci.emplace_back(fibonacci_direction(ray, rays));
   const auto angle = [](const glm::vec3& a, const glm::vec3& b) {
     return std::acos(std::clamp(double(glm::dot(glm::dvec3(a), glm::dvec3(b))), -1.0, 1.0));
   };
