@@ -39,7 +39,13 @@ struct PruneOptions {
   bool guards = false;
 };
 
+// --prune-res auto (the default, docs/pruning.md §6): a grid of kDefaultPruneResolution cells along
+// the longest axis, or kCrowdedPruneResolution where that grid's cells near the surface keep more
+// than kCrowdedPrimitives primitives on average.
 inline constexpr int kDefaultPruneResolution = 64;
+inline constexpr int kCrowdedPruneResolution = 128;
+inline constexpr double kCrowdedPrimitives = 4.0;
+scene::PruneSettings auto_prune_grid();
 
 // The pruned scene, ready for the GPU.
 struct ScenePrune {

@@ -243,6 +243,9 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
     prune["mean_primitives_per_cell"] = p.stats.mean_primitives;
     prune["mean_primitives_per_cell_near_surface"] = p.stats.mean_primitives_near;
     prune["max_primitives_per_cell"] = p.stats.max_primitives;
+    if (p.stats.crowded_from > 0)  // --prune-res auto refined the grid of a crowded scene
+      prune["crowded"] = {{"from_resolution", p.stats.crowded_from},
+                          {"mean_primitives_per_cell_near_surface", p.stats.crowded_near}};
   }
   j["prune"] = prune;
   if (acc) {

@@ -25,6 +25,15 @@ double range_radius(const PruneGrid& g, double half_diagonal) {
   return 1.001 * half_diagonal + 4e-7 * coord;
 }
 
+// Far cells (PruneSettings::far_sides): a cell whose |SDF| stays at least far_sides cell sides above
+// 0 everywhere in it (|f(c)| - rho >= far_sides * side) keeps its tree in all its sub-cells, at every
+// finer level, without pruning them (that tree is exact in the whole cell, so in each sub-cell too).
+// Rays cross such a cell in a few long steps, so a larger tree there costs little, and the build's
+// work grows with the surface's area rather than with the box's volume. With far_sides >= 1 no cell
+// of the finest level near the surface (|f| < 2 half-diagonals, PruneStats::mean_primitives_near)
+// is affected: the centre of a finest cell inside a far cell has |f| >= far_sides * side >= 2 finest
+// sides > 2 finest half-diagonals. The default was chosen by measurement (docs/pruning.md, §6).
+
 // One region's tree, linked for evaluation: positions are indices into the tree's node list.
 struct Linked {
   std::vector<int> pos_of;  // expression node -> its position in the tree, or -1
@@ -233,8 +242,28 @@ int PrunedScene::tree_at(const glm::dvec3& p) const {
 }
 
 PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
-    : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)) {
+    : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)), settings_(settings) {
   const auto start = std::chrono::steady_clock::now();
+  build();
+  if (settings.crowded_resolution > settings.resolution && stats_.mean_primitives_near > settings.crowded_primitives) {
+    const double near = stats_.mean_primitives_near;
+    PruneSettings fine = settings;
+    fine.resolution = settings.crowded_resolution;
+    grid_ = prune_grid(scene.bounds, fine);
+    entries_.clear();
+    offsets_.clear();
+    tree_primitives_.clear();
+    cell_tree_.clear();
+    stats_ = {};
+    build();
+    stats_.crowded_near = near;
+    stats_.crowded_from = settings.resolution;
+  }
+  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void PrunedScene::build() {
+  const Scene& scene = *scene_;
   const std::size_t nodes = expr_.nodes.size();
 
   // Distinct trees, deduplicated by content.
@@ -278,6 +307,7 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
   };
   std::vector<Scratch> scratch(std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)), Scratch(nodes));
   std::vector<int> parent_tree(1, 0);  // above the coarsest level: the full tree for the whole box
+  std::vector<std::uint8_t> parent_far(1, 0);  // per region of the level above: far from the surface
   glm::ivec3 parent_dims(1);
   std::vector<double> root_values;
   for (int level = 0; level < levels; ++level) {
@@ -287,6 +317,7 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
     const int count = dims.x * dims.y * dims.z;
     const bool finest = level == levels - 1;
     std::vector<CellList> lists(static_cast<std::size_t>(count));
+    std::vector<std::uint8_t> far(static_cast<std::size_t>(count), 0);
     if (finest) root_values.assign(static_cast<std::size_t>(count), 0.0);
     for (std::size_t t = 0; t < scratch.size(); ++t) scratch[t].lists.clear();
     const int parents = parent_dims.x * parent_dims.y * parent_dims.z;
@@ -296,6 +327,17 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
       const glm::ivec3 pc(pi % parent_dims.x, (pi / parent_dims.x) % parent_dims.y, pi / (parent_dims.x * parent_dims.y));
       const glm::ivec3 first = pc * ratio, last = glm::min(first + ratio, dims);
       const int thread = static_cast<int>(&sc - scratch.data());
+      if (parent_far[static_cast<std::size_t>(pi)]) {  // its sub-cells keep its tree (far cells, above)
+        for (int z = first.z; z < last.z; ++z)
+          for (int y = first.y; y < last.y; ++y)
+            for (int x = first.x; x < last.x; ++x) {
+              const auto ci = static_cast<std::size_t>((z * dims.y + y) * dims.x + x);
+              lists[ci].tree = parent;
+              far[ci] = 1;
+              if (finest) root_values[ci] = kInf;  // never near the surface (far cells, above)
+            }
+        return;
+      }
       sc.tree.link(expr_, ptree);
       for (int z = first.z; z < last.z; ++z)
         for (int y = first.y; y < last.y; ++y)
@@ -307,6 +349,9 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
             const double rho = range_radius(grid_, 0.5 * glm::length(hi - lo));
             const double root = prune(expr_, scene, ptree, 0.5 * (lo + hi), rho, sc);
             if (finest) root_values[ci] = root;
+            const glm::dvec3 side = hi - lo;
+            far[ci] = settings_.far_sides >= 0.0 &&
+                      std::abs(root) - rho >= settings_.far_sides * std::max({side.x, side.y, side.z});
             if (sc.out.size() == ptree.size()) {
               lists[ci].tree = parent;
             } else {
@@ -332,6 +377,7 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
       }
     }
     parent_tree = std::move(ids);
+    parent_far = std::move(far);
     parent_dims = dims;
   }
   cell_tree_ = std::move(parent_tree);
@@ -354,7 +400,6 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
   }
   stats_.mean_primitives = stats_.cells ? sum / stats_.cells : 0.0;
   stats_.mean_primitives_near = near ? near_sum / near : 0.0;
-  stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 double PrunedScene::sdf_and_color(const glm::dvec3& p, glm::dvec3* color) const {

@@ -10,8 +10,9 @@
 // f(c) - rho <= f(p) <= f(c) + rho for every p of the cell: one evaluation per node and cell.
 //
 // The build is coarse to fine: a cell starts from the tree of its parent cell (an operand dropped in
-// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept.
-// Identical trees are stored once.
+// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept. A
+// cell far from the surface keeps its tree in all its sub-cells, unpruned further. Identical trees
+// are stored once.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,6 +27,15 @@ namespace qtrace::scene {
 struct PruneSettings {
   int resolution = 32;    // cells along the longest axis of the grid's box
   double margin = 0.125;  // the grid's box: the scene box grown by this fraction of its longest side, on every side
+  // A crowded scene gets a finer grid: when crowded_resolution > resolution and the cells near the
+  // surface keep more than crowded_primitives primitives on average at `resolution`, the grid is
+  // built again at crowded_resolution (docs/pruning.md, §6). 0: the grid is `resolution`.
+  int crowded_resolution = 0;
+  double crowded_primitives = 4.0;
+  // A cell whose |SDF| stays this many cell sides above 0 in the whole cell is far from the surface:
+  // its sub-cells keep its tree and are not pruned further (prune.cpp). Negative: every cell is
+  // pruned at every level.
+  double far_sides = 1.0;
 };
 
 // A regular grid of cubic cells of edge `cell` from `lo`, `res` cells per axis.
@@ -53,7 +63,11 @@ struct PruneStats {
   double mean_primitives_near = 0;  // the same over the cells near the surface (|f(centre)| < 2 half-diagonals)
   int max_primitives = 0;
   int levels = 0;                 // grids of the coarse-to-fine build
-  double build_ms = 0;            // host wall time of the build
+  double build_ms = 0;            // host wall time of the build (both builds when the grid was refined)
+  // Set when the scene was crowded at PruneSettings::resolution and the grid was built again at
+  // crowded_resolution: the mean_primitives_near of that first grid.
+  double crowded_near = 0;
+  int crowded_from = 0;           // the first grid's resolution then, else 0
 };
 
 class PrunedScene {
@@ -84,11 +98,14 @@ class PrunedScene {
   const Scene* scene_;
   Expression expr_;
   PruneGrid grid_;
+  PruneSettings settings_;
   PruneStats stats_;
   std::vector<int> entries_;          // the trees' node lists, one after the other
   std::vector<std::size_t> offsets_;  // tree t is entries_[offsets_[t], offsets_[t + 1])
   std::vector<int> tree_primitives_;
   std::vector<int> cell_tree_;
+
+  void build();  // the trees of every cell of grid_, and the stats
 };
 
 }  // namespace qtrace::scene

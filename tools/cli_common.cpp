@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <fmt/core.h>
 #include <fstream>
 #include <algorithm>
 #include <sstream>
@@ -75,7 +76,12 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
                              "truth always does)") +
                      (list ? "; 'on,off' measures both" : ""))
       ->capture_default_str();
-  cmd.add_option("--prune-res", prune.resolution, "pruning grid: cells along the scene box's longest axis")
+  cmd.add_option("--prune-res", prune.resolution,
+                 fmt::format("pruning grid: cells along the scene box's longest axis (1..256), or 'auto': {0}, or {1} "
+                             "for a crowded scene (its cells near the surface keep more than {2} primitives on average "
+                             "at {0})",
+                             render::kDefaultPruneResolution, render::kCrowdedPruneResolution,
+                             render::kCrowdedPrimitives))
       ->capture_default_str();
   cmd.add_option("--prune-min", prune.min_primitives,
                  "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
@@ -132,11 +138,19 @@ void add_start_option(CLI::App& cmd, std::string& start, bool list) {
 }
 
 render::PruneOptions prune_options(const PruneCli& prune, bool build) {
-  if (prune.resolution < 1 || prune.resolution > 256) throw UsageError("--prune-res: must be in 1..256");
   if (prune.min_primitives < 0) throw UsageError("--prune-min: must be at least 0");
   render::PruneOptions p;
   p.build = build;
-  p.grid.resolution = prune.resolution;
+  if (prune.resolution == "auto") {
+    p.grid = render::auto_prune_grid();
+  } else {
+    int cells = 0;
+    const char* end = prune.resolution.data() + prune.resolution.size();
+    const auto [ptr, ec] = std::from_chars(prune.resolution.data(), end, cells);
+    if (ec != std::errc() || ptr != end || cells < 1 || cells > 256)
+      throw UsageError("--prune-res: 'auto' or a number in 1..256, got '" + prune.resolution + "'");
+    p.grid.resolution = cells;
+  }
   p.min_primitives = prune.min_primitives;
   p.guards = parse_prune_mode(prune) == render::PruneMode::guards;
   return p;

@@ -44,7 +44,7 @@ render::RenderSettings scene_settings(const scene::Scene& scene, Size2 size, int
 // `list`, a comma-separated list of them (bench compares both in one run).
 struct PruneCli {
   std::string modes = "on";
-  int resolution = render::kDefaultPruneResolution;
+  std::string resolution = "auto";  // or a number of cells
   int min_primitives = render::PruneOptions{}.min_primitives;
   std::string mode = "tape";
 };

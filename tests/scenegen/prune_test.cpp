@@ -2,6 +2,7 @@
 // cell's pruned tree equals the full one inside the cell (value and colour), the rules hold for each
 // operator, and the GPU tapes encode exactly the pruned trees (decoded here by a CPU interpreter
 // written from glsl/prune/tape_interface.h, independent of glsl/prune/tape.glsl).
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <random>
@@ -57,9 +58,12 @@ TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
   for (const auto& path : shipped_scenes()) {
     SCOPED_TRACE(path.string());
     const scene::Scene sc = scene::load_scene(path);
+    // A coarse grid, and the default of render, bench and view (--prune-res auto: 64 cells, 128 for a
+    // crowded scene; paper model 7 gets 128).
     for (int res : {8, 64}) {
       scene::PruneSettings settings;
       settings.resolution = res;
+      if (res == 64) settings.crowded_resolution = 128;
       const scene::PrunedScene pruned(sc, settings);
       const double tol = 1e-9 * sc.bounds.diagonal();
       int bad_value = 0, bad_color = 0, in_grid = 0;
@@ -82,6 +86,62 @@ TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
       }
     }
   }
+}
+
+// Far cells (PruneSettings::far_sides): a cell far from the surface keeps a coarser level's tree, a
+// superset of the tree that pruning it would give, and every cell near the surface gets exactly the
+// tree that pruning every cell at every level gives.
+TEST(Prune, FarCellsKeepACoarserTreeAndCellsNearTheSurfaceTheirOwn) {
+  for (const char* name : {"model5.json", "model7.json"}) {
+    SCOPED_TRACE(name);
+    const scene::Scene sc = scene::load_scene(source_dir() / "scenes/paper" / name);
+    scene::PruneSettings all;
+    all.resolution = 64;
+    all.far_sides = -1.0;
+    scene::PruneSettings cut = all;
+    cut.far_sides = 1.0;
+    const scene::PrunedScene full(sc, all), far(sc, cut);
+    const scene::PruneGrid& g = far.grid();
+    ASSERT_EQ(g.cells(), full.grid().cells());
+    const double near = 2.0 * 0.5 * std::sqrt(3.0) * g.cell;
+    int coarser = 0, near_cells = 0;
+    for (int c = 0; c < g.cells(); ++c) {
+      const std::span<const int> a = far.tree(far.tree_of_cell(c)), b = full.tree(full.tree_of_cell(c));
+      // Both are subsequences of the full expression in pre-order; b must be one of a.
+      ASSERT_TRUE(std::includes(a.begin(), a.end(), b.begin(), b.end()) || std::ranges::equal(a, b)) << "cell " << c;
+      const glm::dvec3 centre = g.lo + (glm::dvec3(g.coords(c)) + 0.5) * g.cell;
+      if (std::abs(scene::sdf(sc, centre)) < 0.999 * near) {
+        ++near_cells;
+        ASSERT_TRUE(std::ranges::equal(a, b)) << "near cell " << c;
+      }
+      coarser += !std::ranges::equal(a, b);
+    }
+    EXPECT_GT(near_cells, 0);
+    EXPECT_GT(coarser, g.cells() / 10);  // the cut happens
+    EXPECT_EQ(far.stats().mean_primitives_near, full.stats().mean_primitives_near);
+    EXPECT_GT(far.stats().mean_primitives, full.stats().mean_primitives);
+  }
+}
+
+// --prune-res auto: a grid of 64 cells, built again at 128 where the cells near the surface keep more
+// than 4 primitives on average (paper model 7, 660 primitives: about 5), not where they keep fewer
+// (model 5, 69 primitives: about 2).
+TEST(Prune, OnlyACrowdedSceneGetsTheFinerGrid) {
+  scene::PruneSettings autos;
+  autos.resolution = 64;
+  autos.crowded_resolution = 128;
+  autos.crowded_primitives = 4.0;
+  const scene::Scene crowded = scene::load_scene(source_dir() / "scenes/paper/model7.json");
+  const scene::PrunedScene fine(crowded, autos);
+  EXPECT_EQ(std::max({fine.grid().res.x, fine.grid().res.y, fine.grid().res.z}), 128);
+  EXPECT_EQ(fine.stats().crowded_from, 64);
+  EXPECT_GT(fine.stats().crowded_near, 4.0);
+  EXPECT_LE(fine.stats().mean_primitives_near, 4.0);
+  const scene::Scene sparse = scene::load_scene(source_dir() / "scenes/paper/model5.json");
+  const scene::PrunedScene coarse(sparse, autos);
+  EXPECT_EQ(std::max({coarse.grid().res.x, coarse.grid().res.y, coarse.grid().res.z}), 64);
+  EXPECT_EQ(coarse.stats().crowded_from, 0);
+  EXPECT_LE(coarse.stats().mean_primitives_near, 4.0);
 }
 
 // Every kept operator keeps at least one operand, so no subtree whose leaves are all dropped is
