@@ -45,6 +45,7 @@ scene::PruneSettings auto_prune_grid() {
   g.resolution = kDefaultPruneResolution;
   g.crowded_resolution = kCrowdedPruneResolution;
   g.crowded_primitives = kCrowdedPrimitives;
+  g.far_sides = kFarSides;
   return g;
 }
 

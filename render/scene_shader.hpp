@@ -45,6 +45,10 @@ struct PruneOptions {
 inline constexpr int kDefaultPruneResolution = 64;
 inline constexpr int kCrowdedPruneResolution = 128;
 inline constexpr double kCrowdedPrimitives = 4.0;
+// ... and on that finer grid, only the cells near the surface are pruned: a cell of the 64-cell level
+// whose |SDF| stays at least kFarSides of its sides above 0 gives its tree to its 8 sub-cells
+// (scene::PruneSettings::far_sides).
+inline constexpr double kFarSides = 1.0;
 scene::PruneSettings auto_prune_grid();
 
 // The pruned scene, ready for the GPU.

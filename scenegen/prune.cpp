@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -25,14 +26,14 @@ double range_radius(const PruneGrid& g, double half_diagonal) {
   return 1.001 * half_diagonal + 4e-7 * coord;
 }
 
-// Far cells (PruneSettings::far_sides): a cell whose |SDF| stays at least far_sides cell sides above
-// 0 everywhere in it (|f(c)| - rho >= far_sides * side) keeps its tree in all its sub-cells, at every
-// finer level, without pruning them (that tree is exact in the whole cell, so in each sub-cell too).
-// Rays cross such a cell in a few long steps, so a larger tree there costs little, and the build's
-// work grows with the surface's area rather than with the box's volume. With far_sides >= 1 no cell
-// of the finest level near the surface (|f| < 2 half-diagonals, PruneStats::mean_primitives_near)
-// is affected: the centre of a finest cell inside a far cell has |f| >= far_sides * side >= 2 finest
-// sides > 2 finest half-diagonals. The default was chosen by measurement (docs/pruning.md, §6).
+// Far cells (PruneSettings::far_sides): a cell of the level above the finest whose |SDF| stays at
+// least far_sides cell sides above 0 everywhere in it (|f(c)| - rho >= far_sides * side) gives its
+// tree to its sub-cells without pruning them (that tree is exact in the whole cell, so in each
+// sub-cell too). Rays cross such a cell in a few long steps, so its larger tree costs little there,
+// and the finest level is built only near the surface. With far_sides >= 1 no cell of the finest
+// level near the surface (|f| < 2 half-diagonals, PruneStats::mean_primitives_near) is affected:
+// the centre of a finest cell inside a far cell has |f| >= far_sides * side = 2 finest sides > 2
+// finest half-diagonals. The default was chosen by measurement (docs/pruning.md, §6).
 
 // One region's tree, linked for evaluation: positions are indices into the tree's node list.
 struct Linked {
@@ -244,8 +245,12 @@ int PrunedScene::tree_at(const glm::dvec3& p) const {
 PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
     : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)), settings_(settings) {
   const auto start = std::chrono::steady_clock::now();
+  const double far_sides = settings_.far_sides;
+  const bool may_refine = settings.crowded_resolution > settings.resolution;
+  if (may_refine) settings_.far_sides = -1.0;  // the first grid prunes every cell; far cells are for the finer one
   build();
-  if (settings.crowded_resolution > settings.resolution && stats_.mean_primitives_near > settings.crowded_primitives) {
+  settings_.far_sides = far_sides;
+  if (may_refine && stats_.mean_primitives_near > settings.crowded_primitives) {
     const double near = stats_.mean_primitives_near;
     PruneSettings fine = settings;
     fine.resolution = settings.crowded_resolution;
@@ -350,7 +355,7 @@ void PrunedScene::build() {
             const double root = prune(expr_, scene, ptree, 0.5 * (lo + hi), rho, sc);
             if (finest) root_values[ci] = root;
             const glm::dvec3 side = hi - lo;
-            far[ci] = settings_.far_sides >= 0.0 &&
+            far[ci] = level == levels - 2 && settings_.far_sides >= 0.0 &&
                       std::abs(root) - rho >= settings_.far_sides * std::max({side.x, side.y, side.z});
             if (sc.out.size() == ptree.size()) {
               lists[ci].tree = parent;

@@ -10,9 +10,9 @@
 // f(c) - rho <= f(p) <= f(c) + rho for every p of the cell: one evaluation per node and cell.
 //
 // The build is coarse to fine: a cell starts from the tree of its parent cell (an operand dropped in
-// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept. A
-// cell far from the surface keeps its tree in all its sub-cells, unpruned further. Identical trees
-// are stored once.
+// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept. On
+// the finest level, only the cells near the surface are pruned; the others keep their parent's
+// tree. Identical trees are stored once.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -32,10 +32,10 @@ struct PruneSettings {
   // built again at crowded_resolution (docs/pruning.md, §6). 0: the grid is `resolution`.
   int crowded_resolution = 0;
   double crowded_primitives = 4.0;
-  // A cell whose |SDF| stays this many cell sides above 0 in the whole cell is far from the surface:
-  // its sub-cells keep its tree and are not pruned further (prune.cpp). Negative: every cell is
-  // pruned at every level.
-  double far_sides = 1.0;
+  // A cell of the level above the finest whose |SDF| stays this many cell sides above 0 in the whole
+  // cell is far from the surface: its sub-cells keep its tree, unpruned (prune.cpp). Negative: every
+  // cell is pruned (the default). With crowded_resolution, only the finer grid has far cells.
+  double far_sides = -1.0;
 };
 
 // A regular grid of cubic cells of edge `cell` from `lo`, `res` cells per axis.

@@ -58,12 +58,12 @@ TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
   for (const auto& path : shipped_scenes()) {
     SCOPED_TRACE(path.string());
     const scene::Scene sc = scene::load_scene(path);
-    // A coarse grid, and the default of render, bench and view (--prune-res auto: 64 cells, 128 for a
-    // crowded scene; paper model 7 gets 128).
+    // A coarse grid, and the default of render, bench and view (--prune-res auto, render::auto_prune_grid:
+    // 64 cells, 128 near the surface for a crowded scene; paper model 7 gets 128).
     for (int res : {8, 64}) {
       scene::PruneSettings settings;
       settings.resolution = res;
-      if (res == 64) settings.crowded_resolution = 128;
+      if (res == 64) settings.crowded_resolution = 128, settings.far_sides = 1.0;
       const scene::PrunedScene pruned(sc, settings);
       const double tol = 1e-9 * sc.bounds.diagonal();
       int bad_value = 0, bad_color = 0, in_grid = 0;
@@ -88,15 +88,15 @@ TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
   }
 }
 
-// Far cells (PruneSettings::far_sides): a cell far from the surface keeps a coarser level's tree, a
+// Far cells (PruneSettings::far_sides): a finest cell far from the surface keeps its parent's tree, a
 // superset of the tree that pruning it would give, and every cell near the surface gets exactly the
-// tree that pruning every cell at every level gives.
+// tree that pruning every cell gives. Model 7 at 128 cells is what --prune-res auto builds for it.
 TEST(Prune, FarCellsKeepACoarserTreeAndCellsNearTheSurfaceTheirOwn) {
-  for (const char* name : {"model5.json", "model7.json"}) {
+  for (const auto& [name, res] : {std::pair{"model5.json", 64}, std::pair{"model7.json", 128}}) {
     SCOPED_TRACE(name);
     const scene::Scene sc = scene::load_scene(source_dir() / "scenes/paper" / name);
     scene::PruneSettings all;
-    all.resolution = 64;
+    all.resolution = res;
     all.far_sides = -1.0;
     scene::PruneSettings cut = all;
     cut.far_sides = 1.0;
@@ -131,6 +131,7 @@ TEST(Prune, OnlyACrowdedSceneGetsTheFinerGrid) {
   autos.resolution = 64;
   autos.crowded_resolution = 128;
   autos.crowded_primitives = 4.0;
+  autos.far_sides = 1.0;
   const scene::Scene crowded = scene::load_scene(source_dir() / "scenes/paper/model7.json");
   const scene::PrunedScene fine(crowded, autos);
   EXPECT_EQ(std::max({fine.grid().res.x, fine.grid().res.y, fine.grid().res.z}), 128);
