@@ -31,10 +31,11 @@ class PruneGpu : public test::GpuTest {
   }
 };
 
-render::SceneShader forced_prune(const scene::Scene& sc, int resolution = render::kDefaultPruneResolution) {
+// The default grid of render, bench and view (--prune-res auto: model 7 gets its 128-cell grid).
+render::SceneShader forced_prune(const scene::Scene& sc) {
   render::PruneOptions o;
   o.min_primitives = 0;  // the tape even for the smallest scenes
-  o.grid.resolution = resolution;
+  o.grid = render::auto_prune_grid();
   o.guards = true;       // and the guards candidate, which one test compares
   return render::scene_shader(sc, o);
 }
