@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -32,7 +31,7 @@ double range_radius(const PruneGrid& g, double half_diagonal) {
 // sub-cell too). Rays cross such a cell in a few long steps, so its larger tree costs little there,
 // and the finest level is built only near the surface. With far_sides >= 1 no cell of the finest
 // level near the surface (|f| < 2 half-diagonals, PruneStats::mean_primitives_near) is affected:
-// the centre of a finest cell inside a far cell has |f| >= far_sides * side = 2 finest sides > 2
+// the centre of a finest cell inside a far cell has |f| >= far_sides * side >= 2 finest sides > 2
 // finest half-diagonals. The default was chosen by measurement (docs/pruning.md, §6).
 
 // One region's tree, linked for evaluation: positions are indices into the tree's node list.
@@ -243,13 +242,10 @@ int PrunedScene::tree_at(const glm::dvec3& p) const {
 }
 
 PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
-    : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)), settings_(settings) {
+    : scene_(&scene), expr_(make_expression(scene)), grid_(prune_grid(scene.bounds, settings)) {
   const auto start = std::chrono::steady_clock::now();
-  const double far_sides = settings_.far_sides;
   const bool may_refine = settings.crowded_resolution > settings.resolution;
-  if (may_refine) settings_.far_sides = -1.0;  // the first grid prunes every cell; far cells are for the finer one
-  build();
-  settings_.far_sides = far_sides;
+  build(may_refine ? -1.0 : settings.far_sides);  // far cells are for the finer grid only
   if (may_refine && stats_.mean_primitives_near > settings.crowded_primitives) {
     const double near = stats_.mean_primitives_near;
     PruneSettings fine = settings;
@@ -260,14 +256,14 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
     tree_primitives_.clear();
     cell_tree_.clear();
     stats_ = {};
-    build();
+    build(settings.far_sides);
     stats_.crowded_near = near;
     stats_.crowded_from = settings.resolution;
   }
   stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void PrunedScene::build() {
+void PrunedScene::build(double far_sides) {
   const Scene& scene = *scene_;
   const std::size_t nodes = expr_.nodes.size();
 
@@ -355,8 +351,8 @@ void PrunedScene::build() {
             const double root = prune(expr_, scene, ptree, 0.5 * (lo + hi), rho, sc);
             if (finest) root_values[ci] = root;
             const glm::dvec3 side = hi - lo;
-            far[ci] = level == levels - 2 && settings_.far_sides >= 0.0 &&
-                      std::abs(root) - rho >= settings_.far_sides * std::max({side.x, side.y, side.z});
+            far[ci] = level == levels - 2 && far_sides >= 0.0 &&
+                      std::abs(root) - rho >= far_sides * std::max({side.x, side.y, side.z});
             if (sc.out.size() == ptree.size()) {
               lists[ci].tree = parent;
             } else {

@@ -10,9 +10,9 @@
 // f(c) - rho <= f(p) <= f(c) + rho for every p of the cell: one evaluation per node and cell.
 //
 // The build is coarse to fine: a cell starts from the tree of its parent cell (an operand dropped in
-// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept. On
-// the finest level, only the cells near the surface are pruned; the others keep their parent's
-// tree. Identical trees are stored once.
+// a cell stays dropped in all its sub-cells), so each level only re-tests what its parent kept. With
+// PruneSettings::far_sides, the finest level prunes only the cells near the surface; the others keep
+// their parent's tree. Identical trees are stored once.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -98,14 +98,14 @@ class PrunedScene {
   const Scene* scene_;
   Expression expr_;
   PruneGrid grid_;
-  PruneSettings settings_;
   PruneStats stats_;
   std::vector<int> entries_;          // the trees' node lists, one after the other
   std::vector<std::size_t> offsets_;  // tree t is entries_[offsets_[t], offsets_[t + 1])
   std::vector<int> tree_primitives_;
   std::vector<int> cell_tree_;
 
-  void build();  // the trees of every cell of grid_, and the stats
+  // The trees of every cell of grid_, and the stats; far_sides as PruneSettings::far_sides.
+  void build(double far_sides);
 };
 
 }  // namespace qtrace::scene
