@@ -41,7 +41,9 @@ struct PruneOptions {
 
 // --prune-res auto (the default, docs/pruning.md §6): a grid of kDefaultPruneResolution cells along
 // the longest axis, or kCrowdedPruneResolution where that grid's cells near the surface keep more
-// than kCrowdedPrimitives primitives on average.
+// than kCrowdedPrimitives primitives on average, unless the finer grid would hold more cells than
+// scene::PruneSettings::crowded_max_cells (2^20; paper model 7's is 128 x 29 x 128, a cube's 128^3
+// twice that).
 inline constexpr int kDefaultPruneResolution = 64;
 inline constexpr int kCrowdedPruneResolution = 128;
 inline constexpr double kCrowdedPrimitives = 4.0;

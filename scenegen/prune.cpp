@@ -246,10 +246,11 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
   const auto start = std::chrono::steady_clock::now();
   const bool may_refine = settings.crowded_resolution > settings.resolution;
   build(may_refine ? -1.0 : settings.far_sides);  // far cells are for the finer grid only
-  if (may_refine && stats_.mean_primitives_near > settings.crowded_primitives) {
+  PruneSettings fine = settings;
+  fine.resolution = settings.crowded_resolution;
+  if (may_refine && stats_.mean_primitives_near > settings.crowded_primitives &&
+      prune_grid(scene.bounds, fine).cells() <= settings.crowded_max_cells) {
     const double near = stats_.mean_primitives_near;
-    PruneSettings fine = settings;
-    fine.resolution = settings.crowded_resolution;
     grid_ = prune_grid(scene.bounds, fine);
     entries_.clear();
     offsets_.clear();

@@ -30,8 +30,11 @@ struct PruneSettings {
   // A crowded scene gets a finer grid: when crowded_resolution > resolution and the cells near the
   // surface keep more than crowded_primitives primitives on average at `resolution`, the grid is
   // built again at crowded_resolution (docs/pruning.md, §6). 0: the grid is `resolution`.
+  // ... unless that finer grid would hold more than crowded_max_cells cells (its table, its build
+  // and, for a dense scene, its tapes grow with the cells).
   int crowded_resolution = 0;
   double crowded_primitives = 4.0;
+  int crowded_max_cells = 1 << 20;
   // A cell of the level above the finest whose |SDF| stays this many cell sides above 0 in the whole
   // cell is far from the surface: its sub-cells keep its tree, unpruned (prune.cpp). Negative: every
   // cell is pruned (the default). With crowded_resolution, only the finer grid has far cells.

@@ -79,7 +79,7 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
   cmd.add_option("--prune-res", prune.resolution,
                  fmt::format("pruning grid: cells along the scene box's longest axis (1..256), or 'auto': {0}, or {1} "
                              "for a crowded scene (its cells near the surface keep more than {2} primitives on average "
-                             "at {0})",
+                             "at {0}) if that grid holds at most 2^20 cells",
                              render::kDefaultPruneResolution, render::kCrowdedPruneResolution,
                              render::kCrowdedPrimitives))
       ->capture_default_str();

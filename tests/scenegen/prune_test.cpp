@@ -125,7 +125,7 @@ TEST(Prune, FarCellsKeepACoarserTreeAndCellsNearTheSurfaceTheirOwn) {
 
 // --prune-res auto: a grid of 64 cells, built again at 128 where the cells near the surface keep more
 // than 4 primitives on average (paper model 7, 660 primitives: about 5), not where they keep fewer
-// (model 5, 69 primitives: about 2).
+// (model 5, 69 primitives: about 2), nor where the finer grid would hold too many cells.
 TEST(Prune, OnlyACrowdedSceneGetsTheFinerGrid) {
   scene::PruneSettings autos;
   autos.resolution = 64;
@@ -138,6 +138,13 @@ TEST(Prune, OnlyACrowdedSceneGetsTheFinerGrid) {
   EXPECT_EQ(fine.stats().crowded_from, 64);
   EXPECT_GT(fine.stats().crowded_near, 4.0);
   EXPECT_LE(fine.stats().mean_primitives_near, 4.0);
+  // Not when the finer grid would hold more cells than crowded_max_cells (model 7's holds 475 136).
+  scene::PruneSettings capped = autos;
+  capped.crowded_max_cells = 400'000;
+  const scene::PrunedScene kept(crowded, capped);
+  EXPECT_EQ(std::max({kept.grid().res.x, kept.grid().res.y, kept.grid().res.z}), 64);
+  EXPECT_EQ(kept.stats().crowded_from, 0);
+  EXPECT_GT(kept.stats().mean_primitives_near, 4.0);
   const scene::Scene sparse = scene::load_scene(source_dir() / "scenes/paper/model5.json");
   const scene::PrunedScene coarse(sparse, autos);
   EXPECT_EQ(std::max({coarse.grid().res.x, coarse.grid().res.y, coarse.grid().res.z}), 64);
