@@ -40,15 +40,6 @@ SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options)
   return s;
 }
 
-scene::PruneSettings auto_prune_grid() {
-  scene::PruneSettings g;
-  g.resolution = kDefaultPruneResolution;
-  g.crowded_resolution = kCrowdedPruneResolution;
-  g.crowded_primitives = kCrowdedPrimitives;
-  g.far_sides = kFarSides;
-  return g;
-}
-
 const char* scene_eval_name(SceneEval e) {
   switch (e) {
     case SceneEval::inline_glsl: return "inline";

@@ -39,19 +39,6 @@ struct PruneOptions {
   bool guards = false;
 };
 
-// --prune-res auto (the default, docs/pruning.md §6): a grid of kDefaultPruneResolution cells along
-// the longest axis, or kCrowdedPruneResolution where that grid's cells near the surface keep more
-// than kCrowdedPrimitives primitives on average, unless the finer grid would hold more cells than
-// scene::PruneSettings::crowded_max_cells (2^20; paper model 7's is 128 x 29 x 128, a cube's 128^3
-// twice that).
-inline constexpr int kDefaultPruneResolution = 64;
-inline constexpr int kCrowdedPruneResolution = 128;
-inline constexpr double kCrowdedPrimitives = 4.0;
-// ... and on that finer grid, only the cells near the surface are pruned: a cell of the 64-cell level
-// whose |SDF| stays at least kFarSides of its sides above 0 gives its tree to its 8 sub-cells
-// (scene::PruneSettings::far_sides).
-inline constexpr double kFarSides = 1.0;
-scene::PruneSettings auto_prune_grid();
 
 // The pruned scene, ready for the GPU.
 struct ScenePrune {

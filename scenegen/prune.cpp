@@ -205,6 +205,15 @@ void parallel_for(int count, std::vector<Scratch>& scratch, F body) {
 
 }  // namespace
 
+PruneSettings auto_prune_settings() {
+  PruneSettings s;
+  s.resolution = 64;
+  s.crowded_resolution = 128;
+  s.crowded_primitives = 4.0;
+  s.far_sides = 1.0;
+  return s;
+}
+
 int PruneGrid::cell_of(const glm::dvec3& p) const {
   glm::ivec3 i;
   for (int a = 0; a < 3; ++a) {
@@ -248,10 +257,11 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
   build(may_refine ? -1.0 : settings.far_sides);  // far cells are for the finer grid only
   PruneSettings fine = settings;
   fine.resolution = settings.crowded_resolution;
+  const PruneGrid fine_grid = may_refine ? prune_grid(scene.bounds, fine) : grid_;
   if (may_refine && stats_.mean_primitives_near > settings.crowded_primitives &&
-      prune_grid(scene.bounds, fine).cells() <= settings.crowded_max_cells) {
+      fine_grid.cells() <= settings.crowded_max_cells) {
     const double near = stats_.mean_primitives_near;
-    grid_ = prune_grid(scene.bounds, fine);
+    grid_ = fine_grid;
     entries_.clear();
     offsets_.clear();
     tree_primitives_.clear();

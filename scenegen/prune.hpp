@@ -41,6 +41,12 @@ struct PruneSettings {
   double far_sides = -1.0;
 };
 
+// --prune-res auto, the default of render, bench and view (docs/pruning.md §3 and §6): 64 cells along
+// the longest axis; 128 for a crowded scene (its cells near the surface keep more than 4 primitives
+// on average at 64), if that grid holds at most crowded_max_cells; on that finer grid, a 64-level cell
+// whose |SDF| stays a side above 0 gives its tree to its sub-cells (far_sides = 1).
+PruneSettings auto_prune_settings();
+
 // A regular grid of cubic cells of edge `cell` from `lo`, `res` cells per axis.
 struct PruneGrid {
   glm::dvec3 lo{0.0};

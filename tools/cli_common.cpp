@@ -80,8 +80,8 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
                  fmt::format("pruning grid: cells along the scene box's longest axis (1..256), or 'auto': {0}, or {1} "
                              "for a crowded scene (its cells near the surface keep more than {2} primitives on average "
                              "at {0}) if that grid holds at most 2^20 cells",
-                             render::kDefaultPruneResolution, render::kCrowdedPruneResolution,
-                             render::kCrowdedPrimitives))
+                             scene::auto_prune_settings().resolution, scene::auto_prune_settings().crowded_resolution,
+                             scene::auto_prune_settings().crowded_primitives))
       ->capture_default_str();
   cmd.add_option("--prune-min", prune.min_primitives,
                  "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
@@ -142,7 +142,7 @@ render::PruneOptions prune_options(const PruneCli& prune, bool build) {
   render::PruneOptions p;
   p.build = build;
   if (prune.resolution == "auto") {
-    p.grid = render::auto_prune_grid();
+    p.grid = scene::auto_prune_settings();
   } else {
     int cells = 0;
     const char* end = prune.resolution.data() + prune.resolution.size();

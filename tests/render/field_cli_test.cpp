@@ -58,7 +58,7 @@ TEST_F(FieldCli, ExrChannelsEqualTheFieldTheRendererUses) {
   // The same field as `qtrace render` builds it: the CLI's default prune options, settings.field.
   const auto sc = scene::load_scene(scene);
   render::PruneOptions prune;
-  prune.grid.resolution = render::kDefaultPruneResolution;
+  prune.grid.resolution = scene::auto_prune_settings().resolution;
   const auto shader = render::scene_shader(sc, prune);
   render::RenderSettings settings;
   settings.field.resolution = 8;

@@ -58,12 +58,12 @@ TEST(Prune, PrunedTreeEqualsTheFullTreeInEveryCell) {
   for (const auto& path : shipped_scenes()) {
     SCOPED_TRACE(path.string());
     const scene::Scene sc = scene::load_scene(path);
-    // A coarse grid, and the default of render, bench and view (--prune-res auto, render::auto_prune_grid:
-    // 64 cells, 128 near the surface for a crowded scene; paper model 7 gets 128).
+    // A coarse grid, and the default of render, bench and view (--prune-res auto: 64 cells, 128 near
+    // the surface for a crowded scene; paper model 7 gets 128).
     for (int res : {8, 64}) {
       scene::PruneSettings settings;
       settings.resolution = res;
-      if (res == 64) settings.crowded_resolution = 128, settings.far_sides = 1.0;
+      if (res == 64) settings = scene::auto_prune_settings();
       const scene::PrunedScene pruned(sc, settings);
       const double tol = 1e-9 * sc.bounds.diagonal();
       int bad_value = 0, bad_color = 0, in_grid = 0;
@@ -127,11 +127,7 @@ TEST(Prune, FarCellsKeepACoarserTreeAndCellsNearTheSurfaceTheirOwn) {
 // than 4 primitives on average (paper model 7, 660 primitives: about 5), not where they keep fewer
 // (model 5, 69 primitives: about 2), nor where the finer grid would hold too many cells.
 TEST(Prune, OnlyACrowdedSceneGetsTheFinerGrid) {
-  scene::PruneSettings autos;
-  autos.resolution = 64;
-  autos.crowded_resolution = 128;
-  autos.crowded_primitives = 4.0;
-  autos.far_sides = 1.0;
+  const scene::PruneSettings autos = scene::auto_prune_settings();
   const scene::Scene crowded = scene::load_scene(source_dir() / "scenes/paper/model7.json");
   const scene::PrunedScene fine(crowded, autos);
   EXPECT_EQ(std::max({fine.grid().res.x, fine.grid().res.y, fine.grid().res.z}), 128);
