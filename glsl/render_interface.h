@@ -90,6 +90,12 @@ struct FieldRayChunk {
 #define QT_FIELD_BINDING_PARAMS 2  // uniform buffer FieldParams
 #define QT_FIELD_BINDING_RAYS 3    // uniform texel buffer of rgba32f: the rays' directions (xyz), in the order traced
 #define QT_FIELD_GROUP_SIZE 64     // invocations per work group along x, in every pass
+// The ray pass: each invocation traces QT_FIELD_RAYS_PER_INVOCATION rays of one grid point, one after
+// the other; QT_FIELD_RAY_INTERLEAVE consecutive invocations trace consecutive directions at each of
+// them (invocation i of a point traces, in its block of INTERLEAVE x RAYS_PER_INVOCATION directions,
+// the directions i mod INTERLEAVE + j INTERLEAVE). A point has a whole number of blocks of invocations.
+#define QT_FIELD_RAYS_PER_INVOCATION 8
+#define QT_FIELD_RAY_INTERLEAVE 8
 
 // Tracer constants, as specialization constants (constant_id).
 #define QT_SPEC_RELAX_OMEGA 0      // float, default 1.6  (relaxed sphere tracing, Keinert et al. 2014)

@@ -117,6 +117,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   auto make = [&](const char* define, const PipelineDesc& d) {
     CompileStats cs;
     CompileRequest request{"field/build_field.comp", {{define, "1"}}, {}};
+    if (settings.skip_invalid_points && std::string_view(define) == "QT_FIELD_PASS_RAYS")
+      request.defines.emplace_back("QT_FIELD_SKIP_INVALID", "1");
     add_scene_source(request, scene, eval);
     auto spirv = compile_compute(request, &cs);
     stats_.glslang_ms += cs.milliseconds;
@@ -181,15 +183,19 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
     double ms = timed([&](vk::CommandBuffer cb) { passes.init->dispatch(cb, (points + G - 1) / G, 1, 1); });
     // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep the
-    // dispatch's x count within the 65535 that every device supports.
-    const std::uint32_t max_rays = std::max<std::uint32_t>(1, 65535u * G / l.res.x);
+    // dispatch's x count within the 65535 that every device supports. A grid point has a whole
+    // number of blocks of invocations (render_interface.h), and a chunk's rays whole blocks.
+    constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
+    const auto invocations_per_point = [&](std::uint32_t n) { return (n + block - 1) / block * L; };
+    const std::uint32_t max_rays = std::max<std::uint32_t>(1, 65535u * G / l.res.x / L) * block;
     const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
     const std::size_t total = std::size_t(l.res.z) * ray_chunks;
     std::size_t done = 0;
     for (std::uint32_t z = 0; z < l.res.z; ++z)
       for (std::uint32_t first = 0; first < rays; first += max_rays) {
         const gpu::FieldRayChunk chunk{first, std::min(max_rays, rays - first), z, 0};
-        const std::uint32_t groups = std::uint32_t((std::uint64_t(chunk.ray_count) * l.res.x + G - 1) / G);
+        const std::uint32_t groups =
+            std::uint32_t((std::uint64_t(invocations_per_point(chunk.ray_count)) * l.res.x + G - 1) / G);
         ms += timed([&](vk::CommandBuffer cb) {
           passes.rays->dispatch(cb, groups, l.res.y, 1, std::as_bytes(std::span(&chunk, 1)));
         });

@@ -28,6 +28,9 @@ struct FieldSettings {
   float phase1_threshold = 0.25f;     // --field-threshold: phase 1 ends at steps shorter than this many cells
   std::uint32_t build_steps = 256;    // sphere-tracing steps per build ray
   float hit_tolerance = 1e-3f;        // build rays stop this close to the surface, in cells
+  // The remaining rays of a grid point that an earlier ray left without a quadric are not traced
+  // (the field is the same; false only for the test that checks that).
+  bool skip_invalid_points = true;
 };
 
 // --field-unit's values: "world" or "distance".

@@ -2,10 +2,12 @@
 // Builds the quadric field (paper Sec. 5) in three passes, chosen by a define:
 //   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
 //                         (central differences), stored as (d, n); the k accumulator is reset.
-//   QT_FIELD_PASS_RAYS    one invocation per (grid point, ray), rays fastest: sphere-trace the ray from p_c; at a hit,
+//   QT_FIELD_PASS_RAYS    invocations over (grid point, rays), rays fastest, each tracing
+//                         QT_FIELD_RAYS_PER_INVOCATION rays: sphere-trace each ray from p_c; at a hit,
 //                         solve for the k of the quadric through the hit (quadric_k_for_point) and
 //                         take the minimum over the point's rays with an atomic min on an
-//                         order-preserving integer encoding of the float.
+//                         order-preserving integer encoding of the float. With QT_FIELD_SKIP_INVALID,
+//                         the rays of a point already left without a quadric are not traced.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
 // code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
@@ -44,6 +46,7 @@ float unordered(uint u) {
 
 const float K_NO_HIT = 2.0;    // initial value: no ray hit
 const float K_INVALID = -3.0;  // no usable quadric
+const float K_VALID_MIN = -1.5;  // a min over the rays below this is K_INVALID's: no quadric
 
 uint linear_index(uvec3 i) { return (i.z * field_params.res.y + i.y) * field_params.res.x + i.x; }
 
@@ -77,9 +80,12 @@ void main() {
     // curve over the sphere) from one grid point: their rays start in one place and stay close,
     // so they meet the same surfaces after similar numbers of steps and, with pruning, pass
     // through the same cells, and a SIMD group's lanes stay together (docs/tracers.md, "The field's
-    // rays in SIMD groups").
-    uint local_ray = gl_GlobalInvocationID.x % chunk.ray_count;
-    uvec3 i = uvec3(gl_GlobalInvocationID.x / chunk.ray_count, gl_GlobalInvocationID.y,
+    // rays in SIMD groups"). Each invocation traces several rays, one after the other
+    // (render_interface.h): lavapipe's cost per invocation is that of several short rays.
+    const uint per_block = QT_FIELD_RAY_INTERLEAVE * QT_FIELD_RAYS_PER_INVOCATION;
+    uint per_point = (chunk.ray_count + per_block - 1u) / per_block * QT_FIELD_RAY_INTERLEAVE;
+    uint invocation = gl_GlobalInvocationID.x % per_point;
+    uvec3 i = uvec3(gl_GlobalInvocationID.x / per_point, gl_GlobalInvocationID.y,
                     chunk.first_z + gl_GlobalInvocationID.z);
     if (i.x >= field_params.res.x) return;
     vec4 texel = imageLoad(field_image, ivec3(i));
@@ -87,40 +93,57 @@ void main() {
     if (dot(n, n) < 0.25) return;  // no axis: already invalid
     float d = texel.x;
     vec3 pc = field_point(i);
-
-    vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + local_ray)).xyz;
-
-    // Exit from the grid's box (pc is inside it).
+    uint slot = linear_index(i);
+    float unit = field_quadric_unit(d);
     vec3 lo = field_params.lo.xyz, hi = lo + vec3(field_params.res.xyz) * field_params.lo.w;
-    vec3 inv = 1.0 / v;
-    vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
-    float t_exit = min(min(t_far.x, t_far.y), t_far.z);
-
-    // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
     float tol = field_params.build.x;
     uint max_steps = uint(field_params.build.y);
-    float t = 0.0;
-    bool hit = false, converged = false;
-    for (uint s = 0u; s < max_steps; ++s) {
-        float r = abs(sdf(pc + t * v));
-        if (r < tol) { hit = true; converged = true; break; }
-        t += r;
-        if (t > t_exit) { converged = true; break; }
+
+    uint first = invocation / QT_FIELD_RAY_INTERLEAVE * per_block + invocation % QT_FIELD_RAY_INTERLEAVE;
+    float k_min = K_NO_HIT;  // over this invocation's rays
+    for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
+        uint ray = first + j * QT_FIELD_RAY_INTERLEAVE;
+        if (ray >= chunk.ray_count) break;
+#ifdef QT_FIELD_SKIP_INVALID
+        // A point that another invocation's ray has left without a quadric keeps none whatever this
+        // ray meets (the min over its rays is already below every valid k), so its remaining rays
+        // are not traced: the field is the same (tested), and lavapipe ends the loops for a SIMD
+        // group whose lanes, rays of one point, all leave here.
+        if (unordered(atomicOr(k_bits[slot], 0u)) < K_VALID_MIN) break;
+#endif
+        vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + ray)).xyz;
+
+        // Exit from the grid's box (pc is inside it).
+        vec3 inv = 1.0 / v;
+        vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
+        float t_exit = min(min(t_far.x, t_far.y), t_far.z);
+
+        // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
+        float t = 0.0;
+        bool hit = false, converged = false;
+        for (uint s = 0u; s < max_steps; ++s) {
+            float r = abs(sdf(pc + t * v));
+            if (r < tol) { hit = true; converged = true; break; }
+            t += r;
+            if (t > t_exit) { converged = true; break; }
+        }
+        float k = K_NO_HIT;  // a ray that leaves the box adds no constraint
+        if (!converged) {
+            k = K_INVALID;
+        } else if (hit) {
+            vec3 q = t * v / unit;
+            float qy = dot(q, n);
+            float qx = length(q - qy * n);  // the radial part directly: no cancellation near the axis
+            k = quadric_k_for_point(qx, qy);
+            // A hit that even the narrowest quadric cannot keep out of its empty side: no quadric here.
+            if (quadric_in_empty_side(k, n, q)) k = K_INVALID;
+        }
+        k_min = min(k_min, k);
+#ifdef QT_FIELD_SKIP_INVALID
+        if (k_min < K_VALID_MIN) break;  // this invocation's other rays cannot change the point
+#endif
     }
-    uint slot = linear_index(i);
-    if (!converged) {
-        atomicMin(k_bits[slot], ordered(K_INVALID));
-        return;
-    }
-    if (!hit) return;
-    float unit = field_quadric_unit(d);
-    vec3 q = t * v / unit;
-    float qy = dot(q, n);
-    float qx = length(q - qy * n);  // the radial part directly: no cancellation near the axis
-    float k = quadric_k_for_point(qx, qy);
-    // A hit that even the narrowest quadric cannot keep out of its empty side: no quadric here.
-    if (quadric_in_empty_side(k, n, q)) k = K_INVALID;
-    atomicMin(k_bits[slot], ordered(k));
+    if (k_min < K_NO_HIT) atomicMin(k_bits[slot], ordered(k_min));
 
 #elif defined(QT_FIELD_PASS_FINISH)
     uvec3 r = field_params.res.xyz;
@@ -128,7 +151,7 @@ void main() {
     uvec3 i = point_index();
     vec4 texel = imageLoad(field_image, ivec3(i));
     float k = unordered(k_bits[linear_index(i)]);
-    bool valid = k > -1.5;
+    bool valid = k > K_VALID_MIN;
     if (k > 1.5) k = -1.0;  // no ray hit anything: the narrowest quadric
     k = max(k - field_params.tuning.x, -1.0);
     imageStore(field_image, ivec3(i), field_encode(texel.x, k, texel.yzw, valid));

@@ -186,6 +186,41 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
   EXPECT_GT(in_e_without_margin, 0u);
 }
 
+// The rays of a grid point that an earlier ray has already left without a quadric are not traced
+// (FieldSettings::skip_invalid_points). The field must be the same, texel for texel: built both
+// ways, pruned and unpruned, on a scene where most grid points end without a quadric (paper model 8,
+// a lattice of spheres) and on one with a smooth union (demo).
+TEST_F(FieldCli, SkippingTheRaysOfPointsWithoutAQuadricChangesNothing) {
+  for (const char* name : {"paper/model8.json", "demo.json"}) {
+    for (const bool prune : {true, false}) {
+      SCOPED_TRACE(::testing::Message() << name << (prune ? ", pruned" : ", unpruned"));
+      const auto sc = scene::load_scene(kScenes + "/" + name);
+      render::PruneOptions options;
+      options.grid = scene::auto_prune_settings();
+      const auto shader = render::scene_shader(sc, options);
+      render::RenderSettings settings;
+      settings.prune = prune;
+      settings.field.resolution = 10;
+      settings.field.rays = 300;
+      const auto skipping = render::make_field(ctx(), shader, settings);
+      settings.field.skip_invalid_points = false;
+      const auto tracing_all = render::make_field(ctx(), shader, settings);
+      EXPECT_EQ(render::scene_eval_name(skipping->eval()), render::scene_eval_name(tracing_all->eval()));
+      const std::vector<float> a = skipping->download(), b = tracing_all->download();
+      ASSERT_EQ(a.size(), b.size());
+      std::size_t differing = 0, invalid = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i];
+      for (const auto& point : render::decode_field(a)) invalid += !point.valid;
+      EXPECT_EQ(differing, 0u);
+      std::printf("  %s, %s: %zu of %zu grid points without a quadric\n", name, prune ? "pruned" : "unpruned",
+                  invalid, a.size() / 4);
+      if (std::string(name) == "paper/model8.json") {
+        EXPECT_GT(invalid, a.size() / 4 / 4);  // the skip is exercised
+      }
+    }
+  }
+}
+
 // The build's ray directions: exactly the Fibonacci sphere (each direction once), listed so that
 // consecutive entries, which neighbouring invocations trace, are neighbouring directions.
 TEST(FieldRays, AreTheFibonacciSphereWithNeighboursNextToEachOther) {
