@@ -81,7 +81,8 @@ void main() {
     // so they meet the same surfaces after similar numbers of steps and, with pruning, pass
     // through the same cells, and a SIMD group's lanes stay together (docs/tracers.md, "The field's
     // rays in SIMD groups"). Each invocation traces several rays, one after the other
-    // (render_interface.h): lavapipe's cost per invocation is that of several short rays.
+    // (render_interface.h): lavapipe runs the code outside a shader's loops for every lane, even
+    // one that has returned, so an invocation costs a fixed time on top of its rays.
     const uint per_block = QT_FIELD_RAY_INTERLEAVE * QT_FIELD_RAYS_PER_INVOCATION;
     uint per_point = (chunk.ray_count + per_block - 1u) / per_block * QT_FIELD_RAY_INTERLEAVE;
     uint invocation = gl_GlobalInvocationID.x % per_point;
