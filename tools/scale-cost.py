@@ -11,8 +11,11 @@ Usage: tools/scale-cost.py [--qtrace build/tools/qtrace] [--size 320x240] [--met
 
 Each measurement is one `qtrace render ... --stats` process; "first image" is that process's wall
 time, from start to exit, and "peak RSS" its maximum resident set. A run that exceeds the timeout
-is reported as such rather than left out. Mesa's shader cache is disabled
-(MESA_SHADER_CACHE_DISABLE=true), so every first dispatch is the cold JIT a first run pays.
+is reported as such rather than left out. Each process gets a new, empty Mesa shader cache
+(MESA_SHADER_CACHE_DIR in a temporary folder), so every first dispatch is the cold JIT a first run
+pays. The cache is emptied rather than disabled: with MESA_SHADER_CACHE_DISABLE=true, lavapipe
+(Mesa 22.3) also spends about 0.1 s more on every dispatch of the quadric field's ray pass, which made
+the field builds of these tables 2-3 times longer than a first run's (docs/results.md, "Cost against the scene's size").
 """
 import argparse
 import json
@@ -30,9 +33,10 @@ def run_one(args, scene, prune, out):
     cmd = [args.qtrace, "render", scene, "--method", args.method, "--size", args.size, "--iterations", "32",
            "--repeat", str(args.repeat), "--prune", prune, "--stats", stats] + args.extra
     start = time.monotonic()
-    with tempfile.TemporaryFile(mode="w+") as err:
-        # A cold JIT, as on a first run: Mesa's shader cache would otherwise serve a repeated scene.
-        env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true")
+    with tempfile.TemporaryFile(mode="w+") as err, tempfile.TemporaryDirectory() as cache:
+        # A cold JIT, as on a first run: an empty shader cache of its own (see the top).
+        env = dict(os.environ, MESA_SHADER_CACHE_DIR=cache)
+        env.pop("MESA_SHADER_CACHE_DISABLE", None)
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, text=True, env=env)
         # Reap the child here with wait4, which reports its own peak resident size (the children's
         # rusage would be the largest of all runs so far).
