@@ -14,8 +14,9 @@ time, from start to exit, and "peak RSS" its maximum resident set. A run that ex
 is reported as such rather than left out. Each process gets a new, empty Mesa shader cache
 (MESA_SHADER_CACHE_DIR in a temporary folder), so every first dispatch is the cold JIT a first run
 pays. The cache is emptied rather than disabled: with MESA_SHADER_CACHE_DISABLE=true, lavapipe
-(Mesa 22.3) also spends about 0.1 s more on every dispatch of the quadric field's ray pass, which made
-the field builds of these tables 2-3 times longer than a first run's (docs/results.md, "Cost against the scene's size").
+(Mesa 22.3) also spends about 0.1 s more on every dispatch of the quadric field's ray pass, which
+made the field builds 2-3 times longer than a first run's (docs/results.md, "Cost against the
+scene's size").
 """
 import argparse
 import json
