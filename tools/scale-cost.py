@@ -13,10 +13,9 @@ Each measurement is one `qtrace render ... --stats` process; "first image" is th
 time, from start to exit, and "peak RSS" its maximum resident set. A run that exceeds the timeout
 is reported as such rather than left out. Each process gets a new, empty Mesa shader cache
 (MESA_SHADER_CACHE_DIR in a temporary folder), so every first dispatch is the cold JIT a first run
-pays. The cache is emptied rather than disabled: with MESA_SHADER_CACHE_DISABLE=true, lavapipe
-(Mesa 22.3) also spends about 0.1 s more on every dispatch of the quadric field's ray pass, which
-made the field builds 2-3 times longer than a first run's (docs/results.md, "Cost against the
-scene's size").
+pays. The cache is emptied rather than disabled, as on a user's first run: with
+MESA_SHADER_CACHE_DISABLE=true, lavapipe (Mesa 22.3) was measured to spend about 0.1 s more on
+every dispatch of the quadric field's ray pass (docs/results.md, "Cost against the scene's size").
 """
 import argparse
 import json
