@@ -39,7 +39,6 @@ struct PruneOptions {
   bool guards = false;
 };
 
-
 // The pruned scene, ready for the GPU.
 struct ScenePrune {
   scene::PruneGrid grid;

@@ -76,12 +76,12 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
                              "truth always does)") +
                      (list ? "; 'on,off' measures both" : ""))
       ->capture_default_str();
+  const scene::PruneSettings automatic = scene::auto_prune_settings();
   cmd.add_option("--prune-res", prune.resolution,
                  fmt::format("pruning grid: cells along the scene box's longest axis (1..256), or 'auto': {0}, or {1} "
                              "for a crowded scene (its cells near the surface keep more than {2} primitives on average "
                              "at {0}) if that grid holds at most 2^20 cells",
-                             scene::auto_prune_settings().resolution, scene::auto_prune_settings().crowded_resolution,
-                             scene::auto_prune_settings().crowded_primitives))
+                             automatic.resolution, automatic.crowded_resolution, automatic.crowded_primitives))
       ->capture_default_str();
   cmd.add_option("--prune-min", prune.min_primitives,
                  "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
