@@ -19,12 +19,20 @@
 //
 // Start point (common.glsl: a ray that starts inside the solid hits at t_min): phase 1 would otherwise
 // march through the solid, since a grid point inside it has a quadric whose empty side is the solid's
-// interior. So before its first step phase 1 asks whether the start point is a hit. The field's bound
-// answers "no" for free where it can: the stored-distance step d_c - |p - p_c| (or the distance to the
-// grid's box) is a lower bound of the SDF, so once it reaches eps(t_min) the start is no hit. Otherwise
-// configuration (i) evaluates the exact SDF there (one counted evaluation) and configuration (ii) the
-// interpolated field (its own surface; no SDF evaluation): a value under eps(t_min) is a HIT at t_min
-// with 0 iterations. A ray whose phase 1 takes no step needs no test: its phase 2 starts at t_min.
+// interior. So before its first step phase 1 decides whether the start point is inside. The field's
+// bound answers "no" where it can: the stored-distance step d_c - |p - p_c| (or the distance to the
+// grid's box) is a lower bound of the SDF, so once it reaches eps(t_min) the start is no hit. Otherwise:
+// * configuration (i) reads the side from the field: a start point with a positive quadric step lies
+//   in that quadric's empty side, which is connected, holds no surface and has the grid point on its
+//   boundary, so the SDF there has the sign of d_c (inside: a HIT at t_min with 0 iterations; d_c = 0:
+//   phase 1 takes no step and phase 2 samples t_min). A start point with no positive quadric step has
+//   only the stored-distance step, which is below eps(t_min) there, so phase 1 takes no step anyway.
+//   This costs no SDF evaluation, so the first field step can sit in the phase-1 loop, where lavapipe
+//   skips it for SIMD groups that have no ray in the box (docs/tracers.md, "A start point inside the
+//   solid");
+// * configuration (ii) evaluates the interpolated field there (its own surface; no SDF evaluation): a
+//   value under eps(t_min) is a HIT at t_min with 0 iterations.
+// A ray whose phase 1 takes no step needs no test: its phase 2 starts at t_min.
 #ifndef QT_TRACERS_QUADRIC_GLSL
 #define QT_TRACERS_QUADRIC_GLSL
 
@@ -34,13 +42,13 @@
 struct QuadricPhase {
     float t;
     uint iterations;
-    uint evaluations;  // SDF evaluations of the start test (configuration (i) only)
     bool missed;       // left [t_min, t_max] during phase 1
     bool inside;       // the start point is a hit (see the start test above)
 };
 
-// The field's step at p, and in `lower` a lower bound of the SDF there.
-float quadric_field_step(vec3 p, Ray ray, out float lower) {
+// The field's step at p; in `lower` a lower bound of the SDF there; in `side` the sign of the SDF at p
+// where the field gives it: +1 outside the solid, -1 inside, 0 not known (see the start point above).
+float quadric_field_step(vec3 p, Ray ray, out float lower, out float side) {
     float outside = field_box_distance(p);
     float step = outside;
     lower = outside;
@@ -50,36 +58,45 @@ float quadric_field_step(vec3 p, Ray ray, out float lower) {
         lower = step;
         if (s.valid) {
             float unit = field_quadric_unit(s.d);
-            step = max(step, unit * quadric_step(s.k, s.n, (p - s.pivot) / unit, ray.d));
+            float q = unit * quadric_step(s.k, s.n, (p - s.pivot) / unit, ray.d);
+            side = lower > 0.0 ? 1.0 : (q > 0.0 ? sign(s.d) : 0.0);
+            return max(step, q);
         }
     }
+    side = lower > 0.0 ? 1.0 : 0.0;
     return step;
 }
 
-// exact: configuration (i), which may evaluate the exact SDF; else (ii), which reads only the field.
+// exact: configuration (i), which reads the start point's side from the field; else (ii), which tests
+// the start point on the interpolated field.
 QuadricPhase quadric_phase(Ray ray, TraceParams params, bool exact) {
     QuadricPhase ph;
     ph.t = params.t_min;
     ph.iterations = 0u;
-    ph.evaluations = 0u;
     ph.missed = false;
     ph.inside = false;
     float h = field_params.lo.w;
     if (params.max_iterations == 0u) return ph;
-    float lower;
-    float step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower);
-    // At the start point only: where the field cannot rule out being inside the solid, one exact test.
-    // It comes before the loop, so that a device that runs every branch (lavapipe) pays for it once
-    // per ray rather than once per field step.
-    if (step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)) && !(lower >= qt_tolerance(params, ph.t))) {
-        float r0 = exact ? qt_sample(ray, ph.t, ph.evaluations) : field_distance(ray.o + ph.t * ray.d);
-        if (r0 < qt_tolerance(params, ph.t)) {
-            ph.inside = true;
-            return ph;
+    float lower, side, step;
+    if (!exact) {
+        // Configuration (ii): 8 field reads at the start point only. They come before the loop, so that a
+        // device that runs every branch (lavapipe) pays for them once per ray rather than once per step.
+        step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower, side);
+        if (step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)) && !(lower >= qt_tolerance(params, ph.t))) {
+            if (field_distance(ray.o + ph.t * ray.d) < qt_tolerance(params, ph.t)) {
+                ph.inside = true;
+                return ph;
+            }
         }
     }
     for (;;) {
-        if (!(step >= max(field_params.tuning.z * h, qt_tolerance(params, ph.t)))) break;
+        if (exact || ph.iterations > 0u) step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower, side);
+        float threshold = max(field_params.tuning.z * h, qt_tolerance(params, ph.t));
+        if (exact && ph.iterations == 0u && step >= threshold && !(lower >= qt_tolerance(params, ph.t))) {
+            ph.inside = side < 0.0;
+            if (side <= 0.0) break;
+        }
+        if (!(step >= threshold)) break;
         if (step > params.t_max - ph.t) {
             ph.missed = true;
             break;
@@ -87,21 +104,19 @@ QuadricPhase quadric_phase(Ray ray, TraceParams params, bool exact) {
         ph.t += step;
         ph.iterations += 1u;
         if (ph.iterations >= params.max_iterations) break;
-        step = quadric_field_step(ray.o + ph.t * ray.d, ray, lower);
     }
     return ph;
 }
 
 TraceResult trace_quadric(Ray ray, TraceParams params) {
     QuadricPhase ph = quadric_phase(ray, params, true);
-    if (ph.inside) return qt_result(ph.t, 0u, ph.evaluations, QT_STATUS_HIT);
-    if (ph.missed) return qt_result(ph.t, ph.iterations, ph.evaluations, QT_STATUS_MISS);
+    if (ph.inside) return qt_result(ph.t, 0u, 0u, QT_STATUS_HIT);
+    if (ph.missed) return qt_result(ph.t, ph.iterations, 0u, QT_STATUS_MISS);
     TraceParams rest = params;
     rest.t_min = ph.t;
     rest.max_iterations = params.max_iterations - ph.iterations;
     TraceResult r = trace_enhanced(ray, rest);
     r.iterations += ph.iterations;
-    r.evaluations += ph.evaluations;
     return r;
 }
 
