@@ -31,6 +31,10 @@
 //   (lavapipe does, for every branch): a fall-back written as an `if` with its own evaluation then
 //   costs a full evaluation in every iteration of every ray (docs/tracers.md, "What a frame costs on
 //   lavapipe"). The points evaluated, their order and the counts are the same either way.
+// * The start point too is evaluated in the loop, on its first trip. Lavapipe runs a shader's code
+//   outside loops for every lane, even one whose ray misses the box and never calls the tracer, but
+//   it ends a loop once no lane needs another trip: an evaluation before the loop costs every pixel
+//   one evaluation, one in the loop only the SIMD groups that have a ray to march.
 #ifndef QT_TRACERS_COMMON_GLSL
 #define QT_TRACERS_COMMON_GLSL
 

@@ -39,13 +39,14 @@ layout(constant_id = QT_SPEC_ENHANCED_OMEGA) const float qt_enhanced_omega = 0.9
 TraceResult trace_enhanced(Ray ray, TraceParams params) {
     uint evaluations = 0u;
     float t = params.t_min;
-    float r = qt_sample(ray, t, evaluations);
+    float r = 0.0;  // sdf at t (from the first trip on)
     float r_prev = 0.0;  // sdf at the previous accepted point (valid for i > 0)
     float d_prev = 0.0;  // previous step actually taken (valid for i > 0)
+    bool start = true;       // this trip evaluates the start point t_min
     bool fall_back = false;  // this trip evaluates the plain step r of iteration i
     for (uint i = 0u;;) {
-        float delta = r;  // the first step, and a fall-back: the plain sphere step
-        if (!fall_back) {
+        float delta = start ? 0.0 : r;  // the first step, and a fall-back: the plain sphere step
+        if (!start && !fall_back) {
             if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
             if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
             float remaining = params.t_max - t;
@@ -60,6 +61,11 @@ TraceResult trace_enhanced(Ray ray, TraceParams params) {
             }
         }
         float r_next = qt_sample(ray, t + delta, evaluations);
+        if (start) {
+            start = false;
+            r = r_next;
+            continue;
+        }
         // Balint & Valasek 2018: if the unbounding spheres do not overlap, fall back to r (next trip).
         if (!fall_back && delta > r && delta > r + r_next) {
             fall_back = true;

@@ -31,11 +31,12 @@ layout(constant_id = QT_SPEC_RELAX_OMEGA) const float qt_relax_omega = 1.6;
 TraceResult trace_relaxed(Ray ray, TraceParams params) {
     uint evaluations = 0u;
     float t = params.t_min;
-    float r = qt_sample(ray, t, evaluations);
+    float r = 0.0;  // sdf at t (from the first trip on)
+    bool start = true;       // this trip evaluates the start point t_min
     bool fall_back = false;  // this trip evaluates the plain step r of iteration i
     for (uint i = 0u;;) {
-        float delta = r;
-        if (!fall_back) {
+        float delta = start ? 0.0 : r;
+        if (!start && !fall_back) {
             if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
             if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
             float remaining = params.t_max - t;
@@ -44,6 +45,11 @@ TraceResult trace_relaxed(Ray ray, TraceParams params) {
             delta = min(qt_relax_omega * r, remaining);
         }
         float r_next = qt_sample(ray, t + delta, evaluations);
+        if (start) {
+            start = false;
+            r = r_next;
+            continue;
+        }
         // Spheres do not overlap: the segment may hold a surface. Take the plain step instead (next trip).
         if (!fall_back && delta > r && delta > r + r_next) {
             fall_back = true;

@@ -11,15 +11,14 @@
 TraceResult trace_sphere(Ray ray, TraceParams params) {
     uint evaluations = 0u;
     float t = params.t_min;
-    float r = qt_sample(ray, t, evaluations);
     for (uint i = 0u;; ++i) {
+        float r = qt_sample(ray, t, evaluations);
         // Hart 1996: converged once the distance is below the (cone) tolerance.
         if (r < qt_tolerance(params, t)) return qt_result(t, i, evaluations, QT_STATUS_HIT);
         if (i >= params.max_iterations) return qt_result(t, i, evaluations, QT_STATUS_UNCONVERGED);
         // The step r is safe; if it already leaves the box, nothing is hit before t_max.
         if (r > params.t_max - t) return qt_result(t, i, evaluations, QT_STATUS_MISS);
         t += r;
-        r = qt_sample(ray, t, evaluations);
     }
     return qt_result(t, 0u, evaluations, QT_STATUS_UNCONVERGED);  // not reached
 }
