@@ -43,7 +43,7 @@ struct QuadricPhase {
     float t;
     uint iterations;
     bool missed;       // left [t_min, t_max] during phase 1
-    bool inside;       // the start point is a hit (see the start test above)
+    bool inside;       // the start point is inside the solid: a hit (see the start point above)
 };
 
 // The field's step at p; in `lower` a lower bound of the SDF there; in `side` the sign of the SDF at p
