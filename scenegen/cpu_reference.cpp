@@ -6,52 +6,6 @@
 
 namespace qtrace::scene {
 
-// ---- Formulas: one per glsl/sdf/ function, written in the same order of operations ---------------
-namespace cpu {
-
-double sd_sphere(const glm::dvec3& p, double r) { return glm::length(p) - r; }
-
-double sd_box(const glm::dvec3& p, const glm::dvec3& b) {
-  const glm::dvec3 q = glm::abs(p) - b;
-  return glm::length(glm::max(q, 0.0)) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
-}
-
-double sd_cylinder(const glm::dvec2& radial, double axial, double r, double hh) {
-  const glm::dvec2 d(glm::length(radial) - r, std::abs(axial) - hh);
-  return std::min(std::max(d.x, d.y), 0.0) + glm::length(glm::max(d, 0.0));
-}
-
-double sd_cone(const glm::dvec2& radial, double axial, double r1, double r2, double hh) {
-  const double rho = glm::length(radial);
-  const double bottom = glm::length(glm::dvec2(std::max(rho - r1, 0.0), axial + hh));
-  const double top = glm::length(glm::dvec2(std::max(rho - r2, 0.0), axial - hh));
-  const glm::dvec2 e(r2 - r1, 2.0 * hh);
-  const glm::dvec2 w(rho - r1, axial + hh);
-  const double t = std::min(std::max(glm::dot(w, e) / glm::dot(e, e), 0.0), 1.0);
-  const double side = glm::length(w - e * t);
-  const double d = std::min(std::min(bottom, top), side);
-  const bool inside = std::abs(axial) < hh && e.x * w.y - e.y * w.x > 0.0;
-  return inside ? -d : d;
-}
-
-double sd_torus(const glm::dvec2& radial, double axial, double ring, double tube) {
-  return glm::length(glm::dvec2(glm::length(radial) - ring, axial)) - tube;
-}
-
-double sd_plane(const glm::dvec3& p, const glm::dvec3& n, double d) { return glm::dot(p, n) - d; }
-
-double op_smin(double a, double b, double k) {
-  const double h = std::max(k - std::abs(a - b), 0.0) / k;
-  return std::min(a, b) - h * h * k * 0.25;
-}
-
-double op_smax(double a, double b, double k) {
-  const double h = std::max(k - std::abs(a - b), 0.0) / k;
-  return std::max(a, b) + h * h * k * 0.25;
-}
-
-}  // namespace cpu
-
 namespace {
 
 glm::dvec2 radial(const glm::dvec3& p, Axis a) {

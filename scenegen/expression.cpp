@@ -136,22 +136,36 @@ Expression make_expression(const Scene& scene) {
   return e;
 }
 
-double leaf_value(const ExprNode& leaf, const Scene& scene, const glm::dvec3& p) {
+void leaf_values(const ExprNode& leaf, const Scene& scene, std::span<const glm::dvec3> points, double* out) {
   const Node& n = scene.nodes[static_cast<std::size_t>(leaf.source)];
-  const glm::dvec3 q = leaf.translation ? p + leaf.offset : leaf.linear * p + leaf.offset;
   const auto axis = static_cast<int>(n.axis);
-  const glm::dvec2 radial = axis == 0 ? glm::dvec2(q.y, q.z) : axis == 1 ? glm::dvec2(q.x, q.z) : glm::dvec2(q.x, q.y);
-  double d = 0.0;
+  // The primitive's formula is chosen once, then run at every point.
+  const auto each = [&](auto formula) {
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const glm::dvec3 q = leaf.translation ? points[j] + leaf.offset : leaf.linear * points[j] + leaf.offset;
+      const glm::dvec2 radial = axis == 0 ? glm::dvec2(q.y, q.z) : axis == 1 ? glm::dvec2(q.x, q.z) : glm::dvec2(q.x, q.y);
+      out[j] = leaf.scale * formula(q, radial) + leaf.bias;
+    }
+  };
+  using V2 = glm::dvec2;
+  using V3 = glm::dvec3;
   switch (n.kind) {
-    case NodeKind::sphere: d = cpu::sd_sphere(q, n.r); break;
-    case NodeKind::box: d = cpu::sd_box(q, n.half_size); break;
-    case NodeKind::cylinder: d = cpu::sd_cylinder(radial, q[axis], n.r, n.half_h); break;
-    case NodeKind::cone: d = cpu::sd_cone(radial, q[axis], n.r1, n.r2, n.half_h); break;
-    case NodeKind::torus: d = cpu::sd_torus(radial, q[axis], n.major, n.r); break;
-    case NodeKind::plane: d = cpu::sd_plane(q, n.normal, n.d); break;
-    default: break;
+    case NodeKind::sphere: return each([&](const V3& q, const V2&) { return cpu::sd_sphere(q, n.r); });
+    case NodeKind::box: return each([&](const V3& q, const V2&) { return cpu::sd_box(q, n.half_size); });
+    case NodeKind::cylinder:
+      return each([&](const V3& q, const V2& r) { return cpu::sd_cylinder(r, q[axis], n.r, n.half_h); });
+    case NodeKind::cone:
+      return each([&](const V3& q, const V2& r) { return cpu::sd_cone(r, q[axis], n.r1, n.r2, n.half_h); });
+    case NodeKind::torus: return each([&](const V3& q, const V2& r) { return cpu::sd_torus(r, q[axis], n.major, n.r); });
+    case NodeKind::plane: return each([&](const V3& q, const V2&) { return cpu::sd_plane(q, n.normal, n.d); });
+    default: return each([](const V3&, const V2&) { return 0.0; });
   }
-  return leaf.scale * d + leaf.bias;
+}
+
+double leaf_value(const ExprNode& leaf, const Scene& scene, const glm::dvec3& p) {
+  double v = 0.0;
+  leaf_values(leaf, scene, std::span<const glm::dvec3>(&p, 1), &v);
+  return v;
 }
 
 double fold_step(ExprOp op, double acc, double v, double k) {

@@ -17,6 +17,7 @@
 // node of it is 1-Lipschitz in world coordinates: each transform's distance scale cancels the norm
 // of its point map.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -54,6 +55,9 @@ double evaluate(const Expression& expr, const Scene& scene, const glm::dvec3& p,
 
 // The value of one leaf at p.
 double leaf_value(const ExprNode& leaf, const Scene& scene, const glm::dvec3& p);
+// Its values at several points at once (out[j] at points[j]), for the pruning build: the formula is
+// chosen once for all of them.
+void leaf_values(const ExprNode& leaf, const Scene& scene, std::span<const glm::dvec3> points, double* out);
 
 // One step of an operator's left fold: acc <- op(acc, v) (op is not a leaf).
 double fold_step(ExprOp op, double acc, double v, double k);

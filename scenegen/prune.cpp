@@ -1,6 +1,7 @@
 #include "prune.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -38,8 +39,12 @@ double range_radius(const PruneGrid& g, double half_diagonal) {
 struct Linked {
   std::vector<int> pos_of;  // expression node -> its position in the tree, or -1
   std::vector<int> first_child, last_child, next_sibling;
+  std::vector<ExprOp> op;  // each position's operator, read per cell without touching the node
   std::vector<double> val;
   std::vector<glm::dvec3> col;
+  // The build's values: node i's at the k-th of up to kBatch points is batch[i * kBatch + k].
+  static constexpr std::size_t kBatch = 8;
+  std::vector<double> batch;
   explicit Linked(std::size_t nodes) : pos_of(nodes, -1) {}
 
   void link(const Expression& e, std::span<const int> tree) {
@@ -47,6 +52,8 @@ struct Linked {
     first_child.assign(n, -1);
     last_child.assign(n, -1);
     next_sibling.assign(n, -1);
+    op.resize(n);
+    for (std::size_t i = 0; i < n; ++i) op[i] = e.nodes[static_cast<std::size_t>(tree[i])].op;
     val.resize(n);
     col.resize(n);
     for (std::size_t i = 0; i < n; ++i) pos_of[static_cast<std::size_t>(tree[i])] = static_cast<int>(i);
@@ -66,32 +73,49 @@ struct Linked {
     for (int id : tree) pos_of[static_cast<std::size_t>(id)] = -1;
   }
 
-  // Values of every node of the linked tree at p, and with Colors their colours (the build needs
-  // none); returns the root's value.
-  template <bool Colors>
+  // Values and colours of every node of the linked tree at p; returns the root's value.
   double evaluate(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
     for (std::size_t i = tree.size(); i-- > 0;) {
       const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
       if (n.op == ExprOp::leaf) {
         val[i] = leaf_value(n, s, p);
-        if constexpr (Colors) col[i] = n.color;
+        col[i] = n.color;
         continue;
       }
-      if constexpr (Colors) {
-        Fold fold(n);
-        for (int c = first_child[i]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
-          fold.add(val[static_cast<std::size_t>(c)], col[static_cast<std::size_t>(c)]);
-        val[i] = fold.value();
-        col[i] = fold.color();
-      } else {  // Fold's value without its colour selector
-        int c = first_child[i];
-        double acc = val[static_cast<std::size_t>(c)];
-        for (c = next_sibling[static_cast<std::size_t>(c)]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
-          acc = fold_step(n.op, acc, val[static_cast<std::size_t>(c)], n.k);
-        val[i] = acc;
-      }
+      Fold fold(n);
+      for (int c = first_child[i]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)])
+        fold.add(val[static_cast<std::size_t>(c)], col[static_cast<std::size_t>(c)]);
+      val[i] = fold.value();
+      col[i] = fold.color();
     }
     return val[0];
+  }
+
+  // Values (no colours: they do not decide what is kept) of every node of the linked tree at up to
+  // kBatch points, into batch. Each node's data is read once for all the points.
+  void evaluate_batch(const Expression& e, const Scene& s, std::span<const int> tree, std::span<const glm::dvec3> points) {
+    const std::size_t m = points.size();
+    batch.resize(tree.size() * kBatch);
+    for (std::size_t i = tree.size(); i-- > 0;) {
+      const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
+      double* v = batch.data() + i * kBatch;
+      if (n.op == ExprOp::leaf) {
+        leaf_values(n, s, points, v);
+        continue;
+      }
+      int c = first_child[i];
+      std::copy_n(batch.data() + static_cast<std::size_t>(c) * kBatch, m, v);
+      for (c = next_sibling[static_cast<std::size_t>(c)]; c >= 0; c = next_sibling[static_cast<std::size_t>(c)]) {
+        const double* w = batch.data() + static_cast<std::size_t>(c) * kBatch;
+        if (n.op == ExprOp::min) {
+          for (std::size_t k = 0; k < m; ++k) v[k] = std::min(v[k], w[k]);
+        } else if (n.op == ExprOp::max) {
+          for (std::size_t k = 0; k < m; ++k) v[k] = std::max(v[k], w[k]);
+        } else {
+          for (std::size_t k = 0; k < m; ++k) v[k] = fold_step(n.op, v[k], w[k], n.k);
+        }
+      }
+    }
   }
 };
 
@@ -99,35 +123,37 @@ struct Linked {
 struct Scratch {
   Linked tree;
   std::vector<std::uint8_t> keep;  // per position of the tree: kept in the sub-region
-  std::vector<int> cand;           // an operator's operands (positions), in order
-  std::vector<std::size_t> kept;
+  std::vector<int> kept;           // a smooth operator's kept operands (positions), in order
   std::vector<int> out;            // the cell's tree as it is built
   std::vector<int> lists;          // the level's cell trees this thread built, one after the other
+  std::vector<std::size_t> block;  // the cells of the current parent region whose trees it stored
   explicit Scratch(std::size_t nodes) : tree(nodes) {}
 };
 
-// Marks in sc.keep the operands (positions sc.cand, in fold order) of operator n that can change
-// its value in the cell, given the operands' values v at the cell centre and the range radius rho:
-// every operand lies in [v - rho, v + rho] over the cell. See docs/pruning.md.
-void select_operands(const ExprNode& n, double rho, Scratch& sc) {
-  const std::vector<double>& v = sc.tree.val;
-  const auto lo = [&](std::size_t j) { return v[static_cast<std::size_t>(sc.cand[j])] - rho; };
-  const auto hi = [&](std::size_t j) { return v[static_cast<std::size_t>(sc.cand[j])] + rho; };
-  const std::size_t m = sc.cand.size();
+// Marks in sc.keep the operands of the operator at position i of the linked tree (its children, in
+// fold order) that can change its value in the cell, given the operands' values at the cell centre
+// (position j's is v[j * Linked::kBatch]) and the range radius rho: every operand lies in
+// [v - rho, v + rho] over the cell. See docs/pruning.md.
+void select_operands(const ExprNode& n, std::size_t i, const double* v, double rho, Scratch& sc) {
+  const Linked& t = sc.tree;
+  const auto at = [&](int j) { return v[static_cast<std::size_t>(j) * Linked::kBatch]; };
+  const auto next = [&](int j) { return t.next_sibling[static_cast<std::size_t>(j)]; };
+  const auto keep = [&](int j) { sc.keep[static_cast<std::size_t>(j)] = 1; };
+  const int first = t.first_child[i];
   switch (n.op) {
     case ExprOp::min: {
       // An operand whose lowest value is above another's highest is never the minimum.
       double u = kInf;
-      for (std::size_t j = 0; j < m; ++j) u = std::min(u, hi(j));
-      for (std::size_t j = 0; j < m; ++j)
-        if (lo(j) <= u) sc.keep[static_cast<std::size_t>(sc.cand[j])] = 1;
+      for (int j = first; j >= 0; j = next(j)) u = std::min(u, at(j) + rho);
+      for (int j = first; j >= 0; j = next(j))
+        if (at(j) - rho <= u) keep(j);
       return;
     }
     case ExprOp::max: {
       double l = -kInf;
-      for (std::size_t j = 0; j < m; ++j) l = std::max(l, lo(j));
-      for (std::size_t j = 0; j < m; ++j)
-        if (hi(j) >= l) sc.keep[static_cast<std::size_t>(sc.cand[j])] = 1;
+      for (int j = first; j >= 0; j = next(j)) l = std::max(l, at(j) - rho);
+      for (int j = first; j >= 0; j = next(j))
+        if (at(j) + rho >= l) keep(j);
       return;
     }
     case ExprOp::smin:
@@ -136,53 +162,50 @@ void select_operands(const ExprNode& n, double rho, Scratch& sc) {
       // there), so an operand at least k above everything kept before it is dropped; the first
       // operand is dropped while the next kept one lies k or more below it (smin_k(t0, t1) = t1).
       // smax is the mirror image: work on the negated ranges.
-      const double s = n.op == ExprOp::smin ? 1.0 : -1.0;
-      const auto slo = [&](std::size_t j) { return s > 0 ? lo(j) : -hi(j); };
-      const auto shi = [&](std::size_t j) { return s > 0 ? hi(j) : -lo(j); };
-      sc.kept.clear();
+      const bool min = n.op == ExprOp::smin;
+      const auto slo = [&](int j) { return min ? at(j) - rho : -(at(j) + rho); };
+      const auto shi = [&](int j) { return min ? at(j) + rho : -(at(j) - rho); };
+      std::vector<int>& kept = sc.kept;
+      kept.clear();
       double acc_hi = kInf;
-      for (std::size_t j = 0; j < m; ++j) {
-        if (!sc.kept.empty() && slo(j) >= acc_hi + n.k) continue;
-        sc.kept.push_back(j);
+      for (int j = first; j >= 0; j = next(j)) {
+        if (!kept.empty() && slo(j) >= acc_hi + n.k) continue;
+        kept.push_back(j);
         acc_hi = std::min(acc_hi, shi(j));
       }
-      std::size_t first = 0;
-      while (sc.kept.size() - first >= 2 && slo(sc.kept[first]) >= shi(sc.kept[first + 1]) + n.k) ++first;
-      for (std::size_t j = first; j < sc.kept.size(); ++j) sc.keep[static_cast<std::size_t>(sc.cand[sc.kept[j]])] = 1;
+      std::size_t from = 0;
+      while (kept.size() - from >= 2 && slo(kept[from]) >= shi(kept[from + 1]) + n.k) ++from;
+      for (std::size_t j = from; j < kept.size(); ++j) keep(kept[j]);
       return;
     }
     case ExprOp::leaf: return;
   }
 }
 
-// The tree of a cell (centre c, range radius rho) from the tree of the region that holds it, which
-// sc.tree has linked, into sc.out; returns the value of the cell's tree at c.
-double prune(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& c, double rho,
-             Scratch& sc) {
+// The tree of a cell (range radius rho) from the tree of the region that holds it, which sc.tree has
+// linked and evaluated at the cell's centre (column k of sc.tree.batch), into sc.out; returns the
+// value of the cell's tree at its centre.
+double prune(const Expression& e, std::span<const int> tree, std::size_t k, double rho, Scratch& sc) {
   std::vector<int>& out = sc.out;
-  const double root = sc.tree.evaluate<false>(e, s, tree, c);
+  const double* v = sc.tree.batch.data() + k;
   sc.keep.assign(tree.size(), 0);
   sc.keep[0] = 1;
   out.clear();
   for (std::size_t i = 0; i < tree.size(); ++i) {
     if (!sc.keep[i]) continue;  // dropped (an ancestor was dropped, or the operator dropped it)
     out.push_back(tree[i]);
-    const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
-    if (n.op == ExprOp::leaf) continue;
-    sc.cand.clear();
-    for (int ch = sc.tree.first_child[i]; ch >= 0; ch = sc.tree.next_sibling[static_cast<std::size_t>(ch)]) sc.cand.push_back(ch);
-    select_operands(n, rho, sc);
+    if (sc.tree.op[i] != ExprOp::leaf) select_operands(e.nodes[static_cast<std::size_t>(tree[i])], i, v, rho, sc);
   }
-  return root;
+  return v[0];
 }
 
-std::uint64_t hash_list(std::span<const int> v) {
+std::uint32_t hash_list(std::span<const int> v) {
   std::uint64_t h = 1469598103934665603ull;
   for (int x : v) {
     h ^= static_cast<std::uint32_t>(x);
     h *= 1099511628211ull;
   }
-  return h;
+  return static_cast<std::uint32_t>(h ^ (h >> 32));
 }
 
 // Runs body(index, scratch) for index in [0, count), one thread per scratch.
@@ -277,12 +300,12 @@ PrunedScene::PrunedScene(const Scene& scene, const PruneSettings& settings)
 void PrunedScene::build(double far_sides) {
   const Scene& scene = *scene_;
   const std::size_t nodes = expr_.nodes.size();
+  if (nodes >= (std::size_t{1} << 26)) throw std::length_error("prune: the expression has more than 2^26 nodes");
 
   // Distinct trees, deduplicated by content.
-  std::unordered_multimap<std::uint64_t, int> by_hash;
+  std::unordered_multimap<std::uint32_t, int> by_hash;
   offsets_.push_back(0);
-  auto intern = [&](std::span<const int> list) {
-    const std::uint64_t h = hash_list(list);
+  auto intern = [&](std::span<const int> list, std::uint32_t h) {
     auto [b, e] = by_hash.equal_range(h);
     for (auto it = b; it != e; ++it) {
       const auto t = tree(it->second);
@@ -299,7 +322,7 @@ void PrunedScene::build(double far_sides) {
   };
   std::vector<int> full(nodes);
   for (std::size_t i = 0; i < nodes; ++i) full[i] = static_cast<int>(i);
-  intern(full);  // tree 0
+  intern(full, hash_list(full));  // tree 0
 
   // Levels: the finest is the grid; each coarser one halves the cells per axis, down to at most 4
   // along the longest axis.
@@ -310,12 +333,16 @@ void PrunedScene::build(double far_sides) {
 
   // Each parent region's tree is linked once for all its sub-cells. A sub-cell that keeps all of its
   // parent's tree has the parent's (a cell's tree is a subsequence of its parent's, so the same
-  // length means the same list): no copy, no hashing. The others are interned in cell order, so the
+  // length means the same list): no copy, no hashing. One that keeps what an earlier sub-cell of the
+  // same region kept refers to that sub-cell's list. The others are interned in cell order, so the
   // trees' numbering does not depend on the threads.
+  // 16 bytes: the finest level has one per cell.
   struct CellList {
     int tree = -1;  // a known tree (the parent's), or -1: `size` entries of scratch[thread].lists from `offset`
-    int thread = 0, size = 0;
-    std::size_t offset = 0;
+    int same = -1;  // with tree -1: the earlier cell whose list this one repeats (same offset and size), or -1
+    std::uint32_t offset = 0;
+    std::uint32_t size : 26 = 0;
+    std::uint32_t thread : 6 = 0;
   };
   std::vector<Scratch> scratch(std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)), Scratch(nodes));
   std::vector<int> parent_tree(1, 0);  // above the coarsest level: the full tree for the whole box
@@ -329,6 +356,7 @@ void PrunedScene::build(double far_sides) {
     const int count = dims.x * dims.y * dims.z;
     const bool finest = level == levels - 1;
     std::vector<CellList> lists(static_cast<std::size_t>(count));
+    std::vector<std::uint32_t> hashes(static_cast<std::size_t>(count));  // of the stored lists, hashed on the threads
     std::vector<std::uint8_t> far(static_cast<std::size_t>(count), 0);
     if (finest) root_values.assign(static_cast<std::size_t>(count), 0.0);
     for (std::size_t t = 0; t < scratch.size(); ++t) scratch[t].lists.clear();
@@ -351,26 +379,58 @@ void PrunedScene::build(double far_sides) {
         return;
       }
       sc.tree.link(expr_, ptree);
+      sc.block.clear();
+      const auto stored = [&](std::size_t cell) {
+        const CellList& l = lists[cell];
+        return std::span<const int>(sc.lists.data() + l.offset, static_cast<std::size_t>(l.size));
+      };
+      // The sub-cells, up to Linked::kBatch at a time: the parent's tree is evaluated at their
+      // centres together, then each is pruned.
+      std::array<glm::dvec3, Linked::kBatch> centres;
+      std::array<double, Linked::kBatch> radii, sides;
+      std::array<std::size_t, Linked::kBatch> cells;
+      std::size_t m = 0;
+      const auto flush = [&] {
+        sc.tree.evaluate_batch(expr_, scene, ptree, std::span<const glm::dvec3>(centres.data(), m));
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::size_t ci = cells[k];
+          const double root = prune(expr_, ptree, k, radii[k], sc);
+          if (finest) root_values[ci] = root;
+          far[ci] = level == levels - 2 && far_sides >= 0.0 && std::abs(root) - radii[k] >= far_sides * sides[k];
+          if (sc.out.size() == ptree.size()) {
+            lists[ci].tree = parent;
+            continue;
+          }
+          const auto earlier = std::ranges::find_if(sc.block, [&](std::size_t b) { return std::ranges::equal(sc.out, stored(b)); });
+          if (earlier != sc.block.end()) {
+            lists[ci] = lists[*earlier];
+            lists[ci].same = static_cast<int>(*earlier);
+          } else {
+            if (sc.lists.size() + sc.out.size() > std::numeric_limits<std::uint32_t>::max())
+              throw std::length_error("prune: the cell trees of one level exceed 2^32 entries");
+            lists[ci] = {-1, -1, static_cast<std::uint32_t>(sc.lists.size()), static_cast<std::uint32_t>(sc.out.size()),
+                         static_cast<std::uint32_t>(thread)};
+            hashes[ci] = hash_list(sc.out);
+            sc.lists.insert(sc.lists.end(), sc.out.begin(), sc.out.end());
+            sc.block.push_back(ci);
+          }
+        }
+        m = 0;
+      };
       for (int z = first.z; z < last.z; ++z)
         for (int y = first.y; y < last.y; ++y)
           for (int x = first.x; x < last.x; ++x) {
             const glm::ivec3 i(x, y, z);
-            const auto ci = static_cast<std::size_t>((z * dims.y + y) * dims.x + x);
             const glm::dvec3 lo = grid_.lo + glm::dvec3(i << shift) * grid_.cell;
             const glm::dvec3 hi = grid_.lo + glm::dvec3(glm::min((i + 1) << shift, grid_.res)) * grid_.cell;
-            const double rho = range_radius(grid_, 0.5 * glm::length(hi - lo));
-            const double root = prune(expr_, scene, ptree, 0.5 * (lo + hi), rho, sc);
-            if (finest) root_values[ci] = root;
             const glm::dvec3 side = hi - lo;
-            far[ci] = level == levels - 2 && far_sides >= 0.0 &&
-                      std::abs(root) - rho >= far_sides * std::max({side.x, side.y, side.z});
-            if (sc.out.size() == ptree.size()) {
-              lists[ci].tree = parent;
-            } else {
-              lists[ci] = {-1, thread, static_cast<int>(sc.out.size()), sc.lists.size()};
-              sc.lists.insert(sc.lists.end(), sc.out.begin(), sc.out.end());
-            }
+            centres[m] = 0.5 * (lo + hi);
+            radii[m] = range_radius(grid_, 0.5 * glm::length(hi - lo));
+            sides[m] = std::max({side.x, side.y, side.z});
+            cells[m] = static_cast<std::size_t>((z * dims.y + y) * dims.x + x);
+            if (++m == Linked::kBatch) flush();
           }
+      if (m > 0) flush();
       sc.tree.unlink(ptree);
     });
     // Neighbours along x mostly share a tree: compare with the previous cell's before hashing.
@@ -382,10 +442,12 @@ void PrunedScene::build(double far_sides) {
       const CellList& l = lists[c];
       if (l.tree >= 0) {
         ids[c] = l.tree;
+      } else if (l.same >= 0) {
+        ids[c] = ids[static_cast<std::size_t>(l.same)];
       } else {
         const std::span<const int> own = list(l);
         const bool same = c > 0 && lists[c - 1].tree < 0 && std::ranges::equal(own, list(lists[c - 1]));
-        ids[c] = same ? ids[c - 1] : intern(own);
+        ids[c] = same ? ids[c - 1] : intern(own, hashes[c]);
       }
     }
     parent_tree = std::move(ids);
@@ -419,7 +481,7 @@ double PrunedScene::sdf_and_color(const glm::dvec3& p, glm::dvec3* color) const 
   if (!linked || linked->pos_of.size() != expr_.nodes.size()) linked = std::make_unique<Linked>(expr_.nodes.size());
   const auto t = tree(tree_at(p));
   linked->link(expr_, t);
-  const double v = linked->evaluate<true>(expr_, *scene_, t, p);
+  const double v = linked->evaluate(expr_, *scene_, t, p);
   if (color) *color = linked->col[0];
   linked->unlink(t);
   return v;

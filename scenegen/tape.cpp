@@ -329,11 +329,13 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
 
   // The cell table: every grid cell, then the full expression.
   const PruneGrid& g = ps.grid();
-  tape.cells.reserve(4 * (static_cast<std::size_t>(g.cells()) + 1));
+  tape.cells.resize(4 * (static_cast<std::size_t>(g.cells()) + 1));
   for (int c = 0; c <= g.cells(); ++c) {
     const int t = unpruned || c == g.cells() ? 0 : ps.tree_of_cell(c);
-    tape.cells.insert(tape.cells.end(), {first[static_cast<std::size_t>(t)], count[static_cast<std::size_t>(t)],
-                                         static_cast<std::uint32_t>(ps.primitives(t)), static_cast<std::uint32_t>(t)});
+    const auto ti = static_cast<std::size_t>(t);
+    std::uint32_t* entry = &tape.cells[4 * static_cast<std::size_t>(c)];
+    entry[0] = first[ti], entry[1] = count[ti], entry[2] = static_cast<std::uint32_t>(ps.primitives(t));
+    entry[3] = static_cast<std::uint32_t>(t);
   }
 
   // scene_tape.glsl
