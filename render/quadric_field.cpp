@@ -100,6 +100,7 @@ struct Passes {
 QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene, const FieldSettings& settings,
                            SceneEval eval, const FieldProgress& progress)
     : settings_(settings), eval_(eval), layout_(field_layout(scene.bounds, settings.resolution)) {
+  stats_.eval = eval;
   using namespace engine;
   if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
   // Compile the three passes.
@@ -213,7 +214,8 @@ QuadricField::~QuadricField() = default;
 std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
                                                const RenderSettings& settings, const FieldProgress& progress) {
   return std::make_shared<QuadricField>(ctx, scene, settings.field,
-                                        scene_eval(scene, settings.prune, false, settings.prune_mode), progress);
+                                        scene_eval(scene, settings.prune && scene.prune_field, false, settings.prune_mode),
+                                        progress);
 }
 
 }  // namespace qtrace::render

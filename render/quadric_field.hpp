@@ -40,6 +40,7 @@ struct FieldBuildStats {
   double glslang_ms = 0;         // the three passes' GLSL -> SPIR-V
   double pipeline_ms = 0;        // their vkCreateComputePipelines
   std::size_t bytes = 0;         // size of the field image
+  SceneEval eval = SceneEval::inline_glsl;  // how the build evaluated the scene
 };
 
 // Called after each chunk of the build (a layer of grid points) with the chunks done and their
@@ -74,7 +75,8 @@ class QuadricField {
 };
 
 // The field a render with `settings` uses: built from settings.field, evaluating the scene as the
-// render's methods do (pruned when settings.prune is on and the scene has a pruning grid).
+// render's methods do (pruned when settings.prune is on and the scene has a pruning grid), except
+// that scenes below PruneOptions::field_min_primitives are evaluated unpruned (scene.prune_field).
 std::shared_ptr<const QuadricField> make_field(const engine::Context& ctx, const SceneShader& scene,
                                                const RenderSettings& settings, const FieldProgress& progress = {});
 

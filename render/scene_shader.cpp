@@ -34,6 +34,11 @@ SceneShader scene_shader(const scene::Scene& scene, const PruneOptions& options)
         p->masks = scene::make_guard_masks(pruned);
       }
       s.prune = std::move(p);
+      s.prune_field = scene.primitive_count >= options.field_min_primitives;
+      if (!s.prune_field)
+        s.field_prune_note = "the scene has " + std::to_string(scene.primitive_count) +
+                             " primitives, fewer than --prune-field-min " +
+                             std::to_string(options.field_min_primitives) + ": the field's build evaluates it unpruned";
     }
     if (s.glsl.empty()) s.full_tape = std::make_shared<scene::Tape>(scene::make_tape(pruned, true));
   }

@@ -34,6 +34,12 @@ struct PruneOptions {
   // it wins only where the scene is large enough: on lavapipe, paper models 0, 1, 3 and 4 (5-19
   // primitives) ran 0.68-1.07 times as fast pruned, model 2 (24) 1.04 times (docs/pruning.md).
   int min_primitives = 20;
+  // --prune-field-min: the quadric field's build evaluates smaller scenes inline even when their
+  // renders are pruned. The build's rays do little besides evaluating the scene, so the
+  // interpreter's fixed cost weighs more there: on lavapipe, random scenes of 24-40 primitives built
+  // their fields 0.65-1.02 times as fast through the tape, paper model 2 (24) 0.53-0.80 times, and
+  // scenes of 48-64 primitives 0.86-1.47 times (docs/pruning.md, §6).
+  int field_min_primitives = 48;
   // Also build the guards candidate (--prune-mode guards): the guarded inline code and the trees'
   // masks. Only that mode uses them, and on paper model 8 the masks alone took longer than the grid.
   bool guards = false;
@@ -53,6 +59,8 @@ struct ScenePrune {
 
 struct SceneShader {
   std::string prune_note;        // why pruning is not used, when it was asked for and is not
+  bool prune_field = false;      // the quadric field's build may evaluate `prune` (PruneOptions::field_min_primitives)
+  std::string field_prune_note;  // why it does not, when pruning was built
   std::string glsl;              // scene.glsl (scenegen/glsl_emitter.hpp); empty above kMaxInlinePrimitives
   scene::Aabb bounds;            // the scene's conservative bounding box (finite)
   scene::EmitStats emit;         // generation time and size

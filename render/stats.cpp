@@ -264,7 +264,10 @@ std::string stats_json(const StatsContext& ctx, const RenderSettings& s, const R
                   {"bytes", fs.bytes},
                   {"build_gpu_ms", fs.gpu_ms},
                   {"glslang_ms", fs.glslang_ms},
-                  {"pipeline_ms", fs.pipeline_ms}};
+                  {"pipeline_ms", fs.pipeline_ms},
+                  {"eval", scene_eval_name(fs.eval)}};
+    if (ctx.shader && fs.eval != SceneEval::pruned && s.prune && !ctx.shader->field_prune_note.empty())
+      j["field"]["note"] = ctx.shader->field_prune_note;
   }
   return j.dump(2) + "\n";
 }

@@ -87,6 +87,10 @@ void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list) {
                  "scenes with fewer primitives are evaluated inline even with --prune on (the interpreter's fixed cost "
                  "outweighs what pruning saves there)")
       ->capture_default_str();
+  cmd.add_option("--prune-field-min", prune.field_min_primitives,
+                 "the quadric field's build evaluates scenes with fewer primitives unpruned even with --prune on (its "
+                 "rays do little else, so the interpreter's fixed cost weighs more there than in a render)")
+      ->capture_default_str();
   cmd.add_option("--prune-mode", prune.mode,
                  "how the pruned scene reaches the shader: 'tape' (per-cell instruction tapes and an interpreter) or "
                  "'guards' (the inlined scene, each primitive guarded by its cell's mask; scenes that are inlined only)")
@@ -139,6 +143,7 @@ void add_start_option(CLI::App& cmd, std::string& start, bool list) {
 
 render::PruneOptions prune_options(const PruneCli& prune, bool build) {
   if (prune.min_primitives < 0) throw UsageError("--prune-min: must be at least 0");
+  if (prune.field_min_primitives < 0) throw UsageError("--prune-field-min: must be at least 0");
   render::PruneOptions p;
   p.build = build;
   if (prune.resolution == "auto") {
@@ -152,6 +157,7 @@ render::PruneOptions prune_options(const PruneCli& prune, bool build) {
     p.grid.resolution = cells;
   }
   p.min_primitives = prune.min_primitives;
+  p.field_min_primitives = prune.field_min_primitives;
   p.guards = parse_prune_mode(prune) == render::PruneMode::guards;
   return p;
 }

@@ -46,6 +46,7 @@ struct PruneCli {
   std::string modes = "on";
   std::string resolution = "auto";  // or a number of cells
   int min_primitives = render::PruneOptions{}.min_primitives;
+  int field_min_primitives = render::PruneOptions{}.field_min_primitives;
   std::string mode = "tape";
 };
 void add_prune_options(CLI::App& cmd, PruneCli& prune, bool list = false);

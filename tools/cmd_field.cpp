@@ -202,6 +202,10 @@ int run_field(const FieldOptions& o) {
   const auto points = render::decode_field(qf.download());
   const auto summary = render::summarize_field(points);
   print_field(name, qf, summary, build_s);
+  if (prune && qf.eval() != render::SceneEval::pruned) {
+    const std::string& why = shader.prune_note.empty() ? shader.field_prune_note : shader.prune_note;
+    if (!why.empty()) std::printf("  not pruned: %s\n", why.c_str());
+  }
 
   std::optional<render::FieldVerification> verification;
   if (o.verify > 0) {

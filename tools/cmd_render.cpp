@@ -190,6 +190,9 @@ int run_render(const RenderOptions& o) {
       std::printf("  %s field: %ux%ux%u points, cell %.4g, %u rays per point, built in %.3f ms GPU\n",
                   std::string(render::method_name(m)).c_str(), f.res.x, f.res.y, f.res.z, f.cell, settings.field.rays,
                   result.timing.field->gpu_ms);
+      if (settings.prune && result.timing.field->eval != render::SceneEval::pruned && !shader.field_prune_note.empty())
+        std::printf("  %s field not pruned: %s\n", std::string(render::method_name(m)).c_str(),
+                    shader.field_prune_note.c_str());
     }
     if (result.eval == render::SceneEval::pruned) {
       const auto& p = *shader.prune;

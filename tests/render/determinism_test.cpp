@@ -26,7 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-// 24 primitives (above the default --prune-min of 20) in a loose 4 x 3 x 2 lattice, mixed kinds.
+// 24 primitives (above the default --prune-min of 20, below the default --prune-field-min of 48, which
+// the pruned runs lower so that the field's build is pruned too) in a loose 4 x 3 x 2 lattice, mixed kinds.
 std::string lattice_scene() {
   std::string children;
   for (int i = 0; i < 24; ++i) {
@@ -89,7 +90,8 @@ TEST(Determinism, EveryOutputOfEveryMethodIsTheSameAcrossRunsAndTileSizes) {
 TEST(Determinism, PrunedAndUnprunedRendersAreTheSameAcrossRunsAndTileSizes) {
   const auto dir = test::temp_dir("determinism-lattice");
   std::ofstream(dir + "/lattice.json") << lattice_scene();
-  expect_identical_outputs(dir + "/lattice.json", {"--prune", "on", "--prune-min", "20"}, "determinism-prune-on");
+  expect_identical_outputs(dir + "/lattice.json", {"--prune", "on", "--prune-min", "20", "--prune-field-min", "20"},
+                           "determinism-prune-on");
   expect_identical_outputs(dir + "/lattice.json", {"--prune", "off"}, "determinism-prune-off");
 }
 
@@ -105,6 +107,7 @@ TEST_F(TimedFrames, TraceExactlyWhatTheFrameWithOutputsTraced) {
   const scene::Scene sc = scene::load_scene(dir + "/lattice.json");
   render::PruneOptions forced;
   forced.min_primitives = 0;
+  forced.field_min_primitives = 0;
   const render::SceneShader shader = render::scene_shader(sc, forced);
   int compared = 0;
   for (bool prune : {false, true}) {

@@ -197,12 +197,15 @@ TEST_F(FieldCli, SkippingTheRaysOfPointsWithoutAQuadricChangesNothing) {
       const auto sc = scene::load_scene(kScenes + "/" + name);
       render::PruneOptions options;
       options.grid = scene::auto_prune_settings();
+      options.min_primitives = 0;  // demo (11 primitives) through the tape too
+      options.field_min_primitives = 0;
       const auto shader = render::scene_shader(sc, options);
       render::RenderSettings settings;
       settings.prune = prune;
       settings.field.resolution = 10;
       settings.field.rays = 300;
       const auto skipping = render::make_field(ctx(), shader, settings);
+      EXPECT_EQ(skipping->eval(), prune ? render::SceneEval::pruned : render::SceneEval::inline_glsl);
       settings.field.skip_invalid_points = false;
       const auto tracing_all = render::make_field(ctx(), shader, settings);
       EXPECT_EQ(render::scene_eval_name(skipping->eval()), render::scene_eval_name(tracing_all->eval()));
@@ -219,6 +222,55 @@ TEST_F(FieldCli, SkippingTheRaysOfPointsWithoutAQuadricChangesNothing) {
       }
     }
   }
+}
+
+// --prune-field-min: a scene above --prune-min but below --prune-field-min (paper model 2, 24
+// primitives, against the defaults 20 and 48) renders pruned, and its field is built unpruned; with
+// --prune-field-min 0 the build runs the tape. Both fields hold the same distances to within float
+// rounding (the tape and the inlined code evaluate the same formulas), and `qtrace field` says why
+// its build was not pruned.
+TEST_F(FieldCli, AFieldBelowPruneFieldMinIsBuiltUnpruned) {
+  const auto sc = scene::load_scene(kScenes + "/paper/model2.json");
+  ASSERT_EQ(sc.primitive_count, 24);
+  render::PruneOptions options;
+  options.grid = scene::auto_prune_settings();
+  ASSERT_LT(options.min_primitives, sc.primitive_count);
+  ASSERT_GT(options.field_min_primitives, sc.primitive_count);
+  const auto by_default = render::scene_shader(sc, options);
+  EXPECT_TRUE(by_default.prune);
+  EXPECT_FALSE(by_default.prune_field);
+  EXPECT_TRUE(contains(by_default.field_prune_note, "--prune-field-min 48")) << by_default.field_prune_note;
+  EXPECT_EQ(render::scene_eval(by_default, true, false), render::SceneEval::pruned);  // the render is pruned
+  options.field_min_primitives = 0;
+  const auto forced = render::scene_shader(sc, options);
+  EXPECT_TRUE(forced.prune_field);
+
+  render::RenderSettings settings;
+  settings.prune = true;
+  settings.field.resolution = 8;
+  settings.field.rays = 64;
+  const auto unpruned = render::make_field(ctx(), by_default, settings);
+  const auto pruned = render::make_field(ctx(), forced, settings);
+  EXPECT_EQ(unpruned->eval(), render::SceneEval::inline_glsl);
+  EXPECT_EQ(unpruned->stats().eval, render::SceneEval::inline_glsl);
+  EXPECT_EQ(pruned->eval(), render::SceneEval::pruned);
+  const std::vector<float> a = unpruned->download(), b = pruned->download();
+  ASSERT_EQ(a.size(), b.size());
+  const double tol = 1e-5 * sc.bounds.diagonal();
+  std::size_t far_apart = 0;
+  for (std::size_t i = 0; i < a.size(); i += 4) far_apart += !(std::abs(double(a[i]) - b[i]) <= tol);
+  EXPECT_EQ(far_apart, 0u);
+
+  const auto dir = test::temp_dir("field-min");
+  auto r = run_qtrace({"field", kScenes + "/paper/model2.json", "--field-res", "8", "--field-rays", "64", "--stats",
+                       dir + "/s.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "scene evaluated inline")) << r.output;
+  EXPECT_TRUE(contains(r.output, "not pruned: the scene has 24 primitives, fewer than --prune-field-min 48")) << r.output;
+  auto f = run_qtrace({"field", kScenes + "/paper/model2.json", "--field-res", "8", "--field-rays", "64",
+                       "--prune-field-min", "0"});
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_TRUE(contains(f.output, "scene evaluated pruned")) << f.output;
 }
 
 // The build's ray directions: exactly the Fibonacci sphere (each direction once), listed so that

@@ -35,6 +35,7 @@ class PruneGpu : public test::GpuTest {
 render::SceneShader forced_prune(const scene::Scene& sc) {
   render::PruneOptions o;
   o.min_primitives = 0;  // the tape even for the smallest scenes
+  o.field_min_primitives = 0;  // and for their quadric fields' builds
   o.grid = scene::auto_prune_settings();
   o.guards = true;       // and the guards candidate, which one test compares
   return render::scene_shader(sc, o);

@@ -184,6 +184,8 @@ TEST(RenderCli, BadOptionsAreExit2WithoutOutput) {
       {{"render", scene, "--prune-res", "257", "-o", out}, "--prune-res"},
       {{"render", scene, "--prune-res", "64x", "-o", out}, "--prune-res"},
       {{"render", scene, "--prune-res", "Auto", "-o", out}, "--prune-res"},
+      {{"render", scene, "--prune-min", "-1", "-o", out}, "--prune-min: must be at least 0"},
+      {{"render", scene, "--prune-field-min", "-1", "-o", out}, "--prune-field-min: must be at least 0"},
       {{"render", scene, "--fov", "180", "-o", out}, "fov"},
       {{"render", scene, "--eye", "0,0,0", "--target", "0,0,0", "-o", out}, "eye and target"},
       {{"render", scene, "--eye", "1,nan,2", "-o", out}, "--eye"},
