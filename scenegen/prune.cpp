@@ -40,7 +40,7 @@ struct Linked {
   std::vector<int> pos_of;  // expression node -> its position in the tree, or -1
   std::vector<int> first_child, last_child, next_sibling;
   std::vector<ExprOp> op;  // each position's operator, read per cell without touching the node
-  std::vector<double> val;
+  std::vector<double> val;          // evaluate's values and colours (the build uses batch)
   std::vector<glm::dvec3> col;
   // The build's values: node i's at the k-th of up to kBatch points is batch[i * kBatch + k].
   static constexpr std::size_t kBatch = 8;
@@ -54,8 +54,6 @@ struct Linked {
     next_sibling.assign(n, -1);
     op.resize(n);
     for (std::size_t i = 0; i < n; ++i) op[i] = e.nodes[static_cast<std::size_t>(tree[i])].op;
-    val.resize(n);
-    col.resize(n);
     for (std::size_t i = 0; i < n; ++i) pos_of[static_cast<std::size_t>(tree[i])] = static_cast<int>(i);
     for (std::size_t i = 1; i < n; ++i) {
       const int p = pos_of[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(tree[i])].parent)];
@@ -75,6 +73,8 @@ struct Linked {
 
   // Values and colours of every node of the linked tree at p; returns the root's value.
   double evaluate(const Expression& e, const Scene& s, std::span<const int> tree, const glm::dvec3& p) {
+    val.resize(tree.size());
+    col.resize(tree.size());
     for (std::size_t i = tree.size(); i-- > 0;) {
       const ExprNode& n = e.nodes[static_cast<std::size_t>(tree[i])];
       if (n.op == ExprOp::leaf) {
