@@ -1,9 +1,15 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.hpp @ONLY)
 
-# Image and file output (OpenImageIO), shared by the CLI and the tests.
+# Image and file output (OpenImageIO, unless QTRACE_IMAGE_IO is OFF), shared by the CLI and the tests.
 add_library(qtrace_io STATIC image_io.cpp image_io.hpp output_file.cpp output_file.hpp heatmap.cpp heatmap.hpp)
 target_include_directories(qtrace_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qtrace_io PUBLIC PkgConfig::OIIO PRIVATE qtrace_warnings)
+target_link_libraries(qtrace_io PRIVATE qtrace_warnings)
+if(QTRACE_IMAGE_IO)
+  target_link_libraries(qtrace_io PUBLIC PkgConfig::OIIO)
+  target_compile_definitions(qtrace_io PRIVATE QTRACE_IMAGE_IO=1)
+else()
+  target_compile_definitions(qtrace_io PRIVATE QTRACE_IMAGE_IO=0)
+endif()
 add_library(qtrace::io ALIAS qtrace_io)
 
 add_executable(qtrace

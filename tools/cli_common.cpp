@@ -8,6 +8,7 @@
 #include <fstream>
 #include <algorithm>
 #include <sstream>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -207,6 +208,7 @@ std::string host_cpu() {
 
 #include "engine/error.hpp"
 #include "interrupt.hpp"
+#include "image_io.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "render/quadric_field.hpp"
@@ -234,8 +236,14 @@ int finish(const engine::Context& ctx, int code) {
   return code;
 }
 void require_extension(const std::string& path, const char* ext, const char* option) {
-  if (!path.empty() && std::filesystem::path(path).extension() != ext)
+  if (path.empty()) return;
+  if (std::filesystem::path(path).extension() != ext)
     throw UsageError(std::string(option) + ": '" + path + "' must end in " + ext);
+  if (std::string_view(ext) == ".png" || std::string_view(ext) == ".exr") require_image_files(option);
+}
+
+void require_image_files(const char* option) {
+  if (!io::image_files_available()) throw UsageError(std::string(option) + ": " + io::kNoImageFiles);
 }
 
 render::FieldProgress field_progress(Progress& progress, std::string prefix) {

@@ -74,8 +74,11 @@ std::unique_ptr<engine::Context> make_context(const EngineOptions& opts);
 // on a terminal anyway).
 void add_quiet_option(CLI::App& cmd, bool& quiet);
 
-// Throws UsageError unless `path` is empty or ends in `ext` (".png", ".exr", ".json").
+// Throws UsageError unless `path` is empty or ends in `ext` (".png", ".exr", ".json"), and for an
+// image (".png", ".exr") in a build without image files (require_image_files).
 void require_extension(const std::string& path, const char* ext, const char* option);
+// Throws UsageError naming `option` in a build without image files (cmake -DQTRACE_IMAGE_IO=OFF).
+void require_image_files(const char* option);
 
 class Progress;
 // The progress callback of a quadric field build: "PREFIX | quadric field: D/T layers | elapsed" on

@@ -171,6 +171,7 @@ int run_field(const FieldOptions& o) {
     if (!path->empty()) io::check_output_path(*path);
   bool make_slice_dir = false;
   if (!o.slices.empty()) {
+    require_image_files("--slices");
     std::error_code ec;
     if (fs::is_directory(o.slices, ec)) {
       for (const auto& p : slice_paths(o.slices)) io::check_output_path(p);

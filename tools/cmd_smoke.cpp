@@ -25,6 +25,7 @@ void add_smoke_command(CLI::App& app, Run& run) {
   cmd->callback([opts, &run] {
     run = [opts] {
       const Size2 size = parse_size(opts->size, "--size");
+      require_image_files("smoke");
       io::check_output_path(opts->png);
       if (!opts->exr.empty()) io::check_output_path(opts->exr);
       auto ctx = make_context(opts->engine);

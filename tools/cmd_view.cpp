@@ -64,7 +64,7 @@ int run_view(const ViewOptions& o) {
   const auto first = render::parse_method(o.method);
   if (!first) throw UsageError("--method: unknown method '" + o.method + "' (known: " + render::method_names() + ")");
   if (!o.screenshot.empty()) {
-    if (std::filesystem::path(o.screenshot).extension() != ".png") throw UsageError("--screenshot: must end in .png");
+    require_extension(o.screenshot, ".png", "--screenshot");
     io::check_output_path(o.screenshot);
   }
   const scene::Scene sc = scene::load_scene(o.scene);

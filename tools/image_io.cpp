@@ -1,12 +1,44 @@
 #include "image_io.hpp"
 
+#if QTRACE_IMAGE_IO
 #include <OpenImageIO/imageio.h>
+#endif
 
 namespace qtrace::io {
 namespace fs = std::filesystem;
 
 namespace {
-void write_image(StagedOutputs& outputs, const fs::path& path, const OIIO::ImageSpec& spec, const void* pixels) {
+// What an image file holds, independent of the library that writes it.
+struct ImageLayout {
+  int width = 0, height = 0;
+  std::vector<std::string> channels;  // {"R", "G", "B", "A"} for a PNG
+  bool float32 = false;               // else 8 bits per channel
+  const ImageAttributes* attributes = nullptr;
+};
+
+#if QTRACE_IMAGE_IO
+OIIO::ImageSpec oiio_spec(const ImageLayout& l) {
+  OIIO::ImageSpec spec(l.width, l.height, static_cast<int>(l.channels.size()),
+                       l.float32 ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (!l.float32) return spec;
+  spec.channelnames = l.channels;
+  spec.alpha_channel = -1;
+  spec.z_channel = -1;
+  for (std::size_t i = 0; i < l.channels.size(); ++i) {
+    if (l.channels[i] == "A") spec.alpha_channel = static_cast<int>(i);
+    if (l.channels[i] == "Z") spec.z_channel = static_cast<int>(i);
+  }
+  spec.attribute("compression", "zip");
+  // OpenImageIO stamps EXR files with the current time (capDate) unless DateTime is set; an empty
+  // one keeps equal images equal files (tests/render/determinism_test.cpp compares their bytes).
+  spec.attribute("DateTime", "");
+  if (l.attributes)
+    for (const auto& [name, value] : *l.attributes) spec.attribute(name, value);
+  return spec;
+}
+
+void write_image(StagedOutputs& outputs, const fs::path& path, const ImageLayout& layout, const void* pixels) {
+  const OIIO::ImageSpec spec = oiio_spec(layout);
   outputs.stage(path, [&](const fs::path& temp) {
     auto out = OIIO::ImageOutput::create(temp.string());
     if (!out) throw OutputError(path.string() + ": no image writer for this extension (" + OIIO::geterror() + ")");
@@ -15,27 +47,21 @@ void write_image(StagedOutputs& outputs, const fs::path& path, const OIIO::Image
     if (!out->close()) throw OutputError(path.string() + ": " + out->geterror());
   });
 }
-
-OIIO::ImageSpec exr_spec(int width, int height, const std::vector<std::string>& channels) {
-  OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = channels;
-  spec.alpha_channel = -1;
-  spec.z_channel = -1;
-  for (std::size_t i = 0; i < channels.size(); ++i) {
-    if (channels[i] == "A") spec.alpha_channel = static_cast<int>(i);
-    if (channels[i] == "Z") spec.z_channel = static_cast<int>(i);
-  }
-  spec.attribute("compression", "zip");
-  // OpenImageIO stamps EXR files with the current time (capDate) unless DateTime is set; an empty
-  // one keeps equal images equal files (tests/render/determinism_test.cpp compares their bytes).
-  spec.attribute("DateTime", "");
-  return spec;
+#else
+// A build without OpenImageIO (cmake -DQTRACE_IMAGE_IO=OFF, tools/bundle.sh): the command line
+// refuses image outputs before any work (image_files_available()); this is the last line.
+[[noreturn]] void no_image_files(const fs::path& path) {
+  throw OutputError(path.string() + ": " + std::string(kNoImageFiles));
 }
+void write_image(StagedOutputs&, const fs::path& path, const ImageLayout&, const void*) { no_image_files(path); }
+#endif
 }  // namespace
+
+bool image_files_available() { return QTRACE_IMAGE_IO != 0; }
 
 void write_png_rgba8(StagedOutputs& outputs, const fs::path& path, int width, int height,
                      const std::vector<std::uint8_t>& rgba) {
-  write_image(outputs, path, OIIO::ImageSpec(width, height, 4, OIIO::TypeDesc::UINT8), rgba.data());
+  write_image(outputs, path, {width, height, {"R", "G", "B", "A"}, false, nullptr}, rgba.data());
 }
 
 void write_png_rgba8(const fs::path& path, int width, int height, const std::vector<std::uint8_t>& rgba) {
@@ -46,15 +72,13 @@ void write_png_rgba8(const fs::path& path, int width, int height, const std::vec
 
 void write_exr(StagedOutputs& outputs, const fs::path& path, int width, int height,
                const std::vector<std::string>& channels, const std::vector<float>& data) {
-  write_image(outputs, path, exr_spec(width, height, channels), data.data());
+  write_image(outputs, path, {width, height, channels, true, nullptr}, data.data());
 }
 
 void write_exr(StagedOutputs& outputs, const fs::path& path, int width, int height,
                const std::vector<std::string>& channels, const std::vector<float>& data,
                const ImageAttributes& attributes) {
-  OIIO::ImageSpec spec = exr_spec(width, height, channels);
-  for (const auto& [name, value] : attributes) spec.attribute(name, value);
-  write_image(outputs, path, spec, data.data());
+  write_image(outputs, path, {width, height, channels, true, &attributes}, data.data());
 }
 
 void write_exr(const fs::path& path, int width, int height, const std::vector<std::string>& channels,
@@ -65,6 +89,7 @@ void write_exr(const fs::path& path, int width, int height, const std::vector<st
 }
 
 FloatImage read_float_image(const fs::path& path) {
+#if QTRACE_IMAGE_IO
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw OutputError(path.string() + ": cannot read (" + OIIO::geterror() + ")");
   const auto& spec = in->spec();
@@ -78,6 +103,9 @@ FloatImage read_float_image(const fs::path& path) {
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
     throw OutputError(path.string() + ": " + in->geterror());
   return img;
+#else
+  no_image_files(path);
+#endif
 }
 
 }  // namespace qtrace::io

@@ -1,6 +1,8 @@
 #pragma once
 // Image files through OpenImageIO: 8-bit PNG for pictures, 32-bit float EXR with named channels
-// for data (depth, normals, AOVs). Both are written atomically (output_file.hpp).
+// for data (depth, normals, AOVs). Both are written atomically (output_file.hpp). A build
+// configured with -DQTRACE_IMAGE_IO=OFF has no image files (tools/bundle.sh): every function
+// below then throws OutputError, and image_files_available() is false.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -10,6 +12,11 @@
 #include "output_file.hpp"
 
 namespace qtrace::io {
+
+// False in a build without image files; the reason, for messages:
+bool image_files_available();
+inline constexpr const char* kNoImageFiles =
+    "this qtrace was built without image files (cmake -DQTRACE_IMAGE_IO=OFF); use a build with OpenImageIO";
 
 // Interleaved 8-bit RGBA, row 0 at the top. With `outputs`, the file is staged there and written
 // by its commit(); without, at once.

@@ -4,6 +4,10 @@
 #   tools/test.sh [ctest args]              build/ (RelWithDebInfo), every test
 #   tools/test.sh --sanitize [ctest args]   build-asan/ with AddressSanitizer + UndefinedBehaviorSanitizer,
 #                                           every test; any sanitizer report fails the run
+#   tools/test.sh --bundle                  the bundle of tools/bundle.sh (a build without image files,
+#                                           into out/bundle-check/): it loads its libraries from its own
+#                                           folder, refuses image outputs with exit code 2 and runs
+#                                           tools/paper-bench.sh on two small scenes
 #
 # The sanitizer build (-DQTRACE_SANITIZE=ON, see CMakeLists.txt): leaks are checked at exit with
 # tests/sanitizer/lsan.supp, which names only Mesa/lavapipe, LLVM and Vulkan validation-layer
@@ -13,6 +17,31 @@
 # afterwards, so a report in a qtrace process that a test expected to fail still counts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+if [ "${1:-}" = "--bundle" ]; then
+  b=out/bundle-check
+  tools/bundle.sh "$b" >/dev/null
+  fail() { echo "qtrace: bundle check: $*" >&2; exit 1; }
+  # Every library the binary needs beyond glibc comes from the bundle.
+  LD_LIBRARY_PATH="$b/lib" ldd "$b/lib/qtrace" | awk '/=> \// { print $1, $3 }' | while read -r name path; do
+    case "$name" in
+      libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libresolv.so.* | ld-linux*) ;;
+      *) [ "$(dirname "$path")" = "$b/lib" ] || fail "$name resolves to $path, outside $b/lib" ;;
+    esac
+  done
+  "$b/qtrace" devices >/dev/null || fail "qtrace devices failed"
+  rm -f "$b/x.png"
+  rc=0
+  err=$("$b/qtrace" render scenes/paper/model0.json -o "$b/x.png" 2>&1 >/dev/null) || rc=$?
+  [ "$rc" = 2 ] || fail "a PNG output gave exit code $rc, not 2"
+  case "$err" in *"without image files"*) ;; *) fail "a PNG output said: $err" ;; esac
+  [ ! -e "$b/x.png" ] || fail "a refused PNG output was written"
+  "$b/tools/paper-bench.sh" --runs 1 --repeat 1 --models "0 5" --size 64x48 "$b/bench" 2>/dev/null
+  grep -q '^| model0 | 5 | 5.00 (inline)' "$b/bench/summary.md" || fail "no inlined model0 row in $b/bench/summary.md"
+  grep -q '^| model5 | 69 | [0-9.]* (pruned)' "$b/bench/summary.md" || fail "no pruned model5 row in $b/bench/summary.md"
+  echo "qtrace: bundle check passed ($(du -sh "$b" | cut -f1) in $b)"
+  exit
+fi
 
 if [ "${1:-}" != "--sanitize" ]; then
   tools/build.sh
