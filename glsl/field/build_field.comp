@@ -3,7 +3,8 @@
 //   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
 //                         (central differences), stored as (d, n); the k accumulator is reset.
 //   QT_FIELD_PASS_RAYS    invocations over (grid point, rays), rays fastest, each tracing
-//                         QT_FIELD_RAYS_PER_INVOCATION rays: sphere-trace each ray from p_c; at a hit,
+//                         QT_FIELD_RAYS_PER_INVOCATION rays: sphere-trace each ray from p_c (its first
+//                         step is the stored |d|, evaluated by INIT at p_c); at a hit,
 //                         solve for the k of the quadric through the hit (quadric_k_for_point) and
 //                         take the minimum over the point's rays with an atomic min on an
 //                         order-preserving integer encoding of the float. With QT_FIELD_SKIP_INVALID,
@@ -120,9 +121,19 @@ void main() {
         float t_exit = min(min(t_far.x, t_far.y), t_far.z);
 
         // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
+        // Its first step starts at pc, where the SDF is the grid point's stored distance d (the INIT
+        // pass evaluated it there), so that step costs no evaluation.
         float t = 0.0;
         bool hit = false, converged = false;
-        for (uint s = 0u; s < max_steps; ++s) {
+        uint s = 0u;
+        if (max_steps > 0u) {
+            float r = abs(d);
+            if (r < tol) { hit = true; converged = true; }
+            t = hit ? 0.0 : r;
+            if (!hit && t > t_exit) converged = true;
+            s = 1u;
+        }
+        for (; !converged && s < max_steps; ++s) {
             float r = abs(sdf(pc + t * v));
             if (r < tol) { hit = true; converged = true; break; }
             t += r;
