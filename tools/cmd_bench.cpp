@@ -223,7 +223,9 @@ int run_bench(const BenchOptions& o) {
     const std::string& scene = o.scenes[r.scene];
     const double diag = scenes[r.scene].bounds.diagonal();
     const render::ScenePrune* pruned = shaders[r.scene]->prune.get();
-    const double prune_ms = r.result.eval == render::SceneEval::pruned ? pruned->stats.build_ms + pruned->tape_ms : 0;
+    // The grid and its tapes: the guarded code reads the same cell table.
+    const bool uses_grid = r.result.eval == render::SceneEval::pruned || r.result.eval == render::SceneEval::guarded;
+    const double prune_ms = uses_grid ? pruned->stats.build_ms + pruned->tape_ms : 0;
     const char* prune_name = r.prune ? "on" : "off";
     const char* start_name = r.from_camera ? "camera" : "box";
     const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
