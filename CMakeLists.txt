@@ -12,8 +12,6 @@ option(QTRACE_BUILD_TESTS "Build the qtrace test suite" ${PROJECT_IS_TOP_LEVEL})
 # A fuzzing build (tools/fuzz.sh): only the scene readers and the libFuzzer targets of tests/fuzz,
 # instrumented for coverage, ASan and UBSan. Needs clang (CXX=clang++) in a build folder of its own.
 option(QTRACE_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
-# The sanitizer build (tools/test.sh --sanitize, into build-asan/): everything with ASan and
-# UBSan. vptr is off because Debian's glslang is built without RTTI, which UBSan's vptr check needs.
 # Image files (PNG, EXR) through OpenImageIO. OFF builds a qtrace without it, which refuses image
 # outputs but renders, benchmarks and writes its statistics (tools/bundle.sh: a small folder that
 # runs on a machine without the build's packages). The tests read images, so they need it ON.
@@ -21,6 +19,8 @@ option(QTRACE_IMAGE_IO "Image files (PNG, EXR) through OpenImageIO" ON)
 if(NOT QTRACE_IMAGE_IO AND QTRACE_BUILD_TESTS)
   message(FATAL_ERROR "the tests read images: configure -DQTRACE_IMAGE_IO=OFF together with -DQTRACE_BUILD_TESTS=OFF")
 endif()
+# The sanitizer build (tools/test.sh --sanitize, into build-asan/): everything with ASan and
+# UBSan. vptr is off because Debian's glslang is built without RTTI, which UBSan's vptr check needs.
 option(QTRACE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(QTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
