@@ -31,11 +31,15 @@ mkdir -p "$tmp/lib" "$tmp/tools"
 cp build-bundle/tools/qtrace "$tmp/lib/qtrace"
 # Every library the dynamic linker resolves for it, except glibc's own, which must match the
 # target's dynamic linker.
-ldd build-bundle/tools/qtrace | awk '/=> \// { print $1, $3 }' | while read -r name path; do
-  case "$name" in
-    libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libresolv.so.* | ld-linux*) ;;
-    *) cp -L "$path" "$tmp/lib/$name" ;;
-  esac
+glibc() { case "$1" in libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libresolv.so.* | ld-linux*) ;; *) return 1 ;; esac; }
+resolved() { ldd "$1" | awk '/=> \// { print $1, $3 }'; }
+resolved build-bundle/tools/qtrace | while read -r name path; do
+  glibc "$name" || cp -L "$path" "$tmp/lib/$name"
+done
+# With lib/ on the library path, as the launcher sets it, each of them comes from the bundle.
+LD_LIBRARY_PATH="$tmp/lib" resolved "$tmp/lib/qtrace" | while read -r name path; do
+  glibc "$name" || [ "$(dirname "$path")" = "$tmp/lib" ] ||
+    { echo "bundle.sh: $name resolves to $path, outside the bundle" >&2; exit 1; }
 done
 cat >"$tmp/qtrace" <<'EOF'
 #!/bin/sh

@@ -20,15 +20,9 @@ cd "$(dirname "$0")/.."
 
 if [ "${1:-}" = "--bundle" ]; then
   b=out/bundle-check
+  # bundle.sh itself fails unless every library the binary needs beyond glibc comes from the bundle.
   tools/bundle.sh "$b" >/dev/null
   fail() { echo "qtrace: bundle check: $*" >&2; exit 1; }
-  # Every library the binary needs beyond glibc comes from the bundle.
-  LD_LIBRARY_PATH="$b/lib" ldd "$b/lib/qtrace" | awk '/=> \// { print $1, $3 }' | while read -r name path; do
-    case "$name" in
-      libc.so.* | libm.so.* | libdl.so.* | libpthread.so.* | librt.so.* | libresolv.so.* | ld-linux*) ;;
-      *) [ "$(dirname "$path")" = "$b/lib" ] || fail "$name resolves to $path, outside $b/lib" ;;
-    esac
-  done
   "$b/qtrace" devices >/dev/null || fail "qtrace devices failed"
   rm -f "$b/x.png"
   rc=0

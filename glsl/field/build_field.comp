@@ -122,7 +122,9 @@ void main() {
 
         // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
         // Its first step starts at pc, where the SDF is the grid point's stored distance d (the INIT
-        // pass evaluated it there), so that step costs no evaluation.
+        // pass evaluated it there), so that step costs no evaluation. (The one loop with each step's
+        // evaluation at the end of the step before it gives the same field but made builds 4-60 %
+        // longer on lavapipe: paper models 5-8, pruned and unpruned, alternating runs.)
         float t = 0.0;
         bool hit = false, converged = false;
         uint s = 0u;
