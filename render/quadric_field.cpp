@@ -118,8 +118,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   auto make = [&](const char* define, const PipelineDesc& d) {
     CompileStats cs;
     CompileRequest request{"field/build_field.comp", {{define, "1"}}, {}};
-    if (settings.skip_invalid_points && std::string_view(define) == "QT_FIELD_PASS_RAYS")
-      request.defines.emplace_back("QT_FIELD_SKIP_INVALID", "1");
+    if (settings.skip_rays && std::string_view(define) == "QT_FIELD_PASS_RAYS")
+      request.defines.emplace_back("QT_FIELD_SKIP_RAYS", "1");
     add_scene_source(request, scene, eval);
     auto spirv = compile_compute(request, &cs);
     stats_.glslang_ms += cs.milliseconds;

@@ -28,9 +28,11 @@ struct FieldSettings {
   float phase1_threshold = 0.25f;     // --field-threshold: phase 1 ends at steps shorter than this many cells
   std::uint32_t build_steps = 256;    // sphere-tracing steps per build ray
   float hit_tolerance = 1e-3f;        // build rays stop this close to the surface, in cells
-  // The remaining rays of a grid point that an earlier ray left without a quadric are not traced
-  // (the field is the same; false only for the test that checks that).
-  bool skip_invalid_points = true;
+  // Rays that cannot lower their grid point's k are not traced, or not to the end: those of a point
+  // that an earlier ray left without a quadric, and those that the k bounds along a ray rule out
+  // (docs/tracers.md, "Rays the build does not trace"). The field is the same; false only for the
+  // test that checks that.
+  bool skip_rays = true;
 };
 
 // --field-unit's values: "world" or "distance".

@@ -7,16 +7,20 @@
 //                         step is the stored |d|, evaluated by INIT at p_c); at a hit,
 //                         solve for the k of the quadric through the hit (quadric_k_for_point) and
 //                         take the minimum over the point's rays with an atomic min on an
-//                         order-preserving integer encoding of the float. With QT_FIELD_SKIP_INVALID,
-//                         the rays of a point already left without a quadric are not traced.
+//                         order-preserving integer encoding of the float. With QT_FIELD_SKIP_RAYS,
+//                         rays that cannot lower the point's minimum are not traced, or not to the
+//                         end: those of a point already left without a quadric, and those that the
+//                         k bounds along a ray (quadric/quadric.glsl) rule out.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
 // code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
 // sphere (render::field_ray_directions) in the texel buffer qt_field_rays.
 // Rays that leave the box without a hit add no constraint (the box holds the whole solid). A ray that
-// runs out of steps, or a hit that no k in [-1, 1] keeps out of the empty side, makes the grid
-// point's quadric unusable (its stored distance is still used). Grid points none of whose rays hit
-// get k = -1, the narrowest quadric.
+// runs out of steps adds the lowest k that a hit further on could need (its first hit lies beyond its
+// last point): ahead of the grid point (dot(v, n) > 0) quadric_k_floor_ahead, otherwise the k of its
+// last point, which k never decreases from along such a ray. A hit (or last point) that no k in
+// [-1, 1] keeps out of the empty side makes the grid point's quadric unusable (its stored distance is
+// still used). Grid points none of whose rays hit get k = -1, the narrowest quadric.
 #extension GL_GOOGLE_include_directive : require
 
 #include "render_interface.h"
@@ -106,19 +110,30 @@ void main() {
     for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
         uint ray = first + j * QT_FIELD_RAY_INTERLEAVE;
         if (ray >= chunk.ray_count) break;
-#ifdef QT_FIELD_SKIP_INVALID
-        // A point that another invocation's ray has left without a quadric keeps none whatever this
-        // ray meets (the min over its rays is already below every valid k), so its remaining rays
-        // are not traced: the field is the same (tested), and lavapipe ends the loops for a SIMD
-        // group whose lanes, rays of one point, all leave here.
-        if (unordered(atomicOr(k_bits[slot], 0u)) < K_VALID_MIN) break;
-#endif
         vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + ray)).xyz;
+        float c = dot(v, n);  // > 0: towards the nearest surface
+        float k_floor = quadric_k_floor_ahead(c);  // every k this ray can add, if c > 0
+#ifdef QT_FIELD_SKIP_RAYS
+        // Rays that cannot lower the point's min so far (this invocation's and, through an atomic
+        // read, the others') cannot change its k, and are not traced or not to the end: the field is
+        // the same, whatever order the rays run in (tested). lavapipe ends the loops for a SIMD group
+        // whose lanes, rays of one point, all stop.
+        float known = min(k_min, unordered(atomicOr(k_bits[slot], 0u)));
+        // A point that another ray has left without a quadric keeps none whatever this ray meets.
+        if (known < K_VALID_MIN) break;
+        // Ahead: every k this ray can add is above k_floor.
+        if (c > 0.0 && known <= k_floor) continue;
+#endif
 
         // Exit from the grid's box (pc is inside it).
         vec3 inv = 1.0 / v;
         vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
         float t_exit = min(min(t_far.x, t_far.y), t_far.z);
+#ifdef QT_FIELD_SKIP_RAYS
+        // Behind: beyond this distance every k the ray can add is at least the min so far, so it
+        // stops there as if it left the box.
+        if (c < 0.0 && known < 0.0) t_exit = min(t_exit, quadric_k_reach_behind(c, known) * unit);
+#endif
 
         // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
         // Its first step starts at pc, where the SDF is the grid point's stored distance d (the INIT
@@ -142,9 +157,11 @@ void main() {
             if (t > t_exit) { converged = true; break; }
         }
         float k = K_NO_HIT;  // a ray that leaves the box adds no constraint
-        if (!converged) {
-            k = K_INVALID;
-        } else if (hit) {
+        if (!converged && c > 0.0) {
+            k = k_floor;  // out of steps ahead: its hit, further on, needs no k below k_floor
+        } else if (hit || !converged) {
+            // The hit, or the last point of a ray out of steps (c <= 0: its hit, further on, needs
+            // no k below this point's).
             vec3 q = t * v / unit;
             float qy = dot(q, n);
             float qx = length(q - qy * n);  // the radial part directly: no cancellation near the axis
@@ -153,7 +170,7 @@ void main() {
             if (quadric_in_empty_side(k, n, q)) k = K_INVALID;
         }
         k_min = min(k_min, k);
-#ifdef QT_FIELD_SKIP_INVALID
+#ifdef QT_FIELD_SKIP_RAYS
         if (k_min < K_VALID_MIN) break;  // this invocation's other rays cannot change the point
 #endif
     }

@@ -177,4 +177,33 @@ float quadric_k_for_point(float qx, float qy) {
     return clamp(k, -1.0, 1.0);
 }
 
+// The k solve along a ray from the pivot (docs/quadric-math.md, section 6, "Along a ray"). For the
+// points t v (t > 0) of a ray from the pivot with unit direction v and c = dot(v, n), the largest k
+// that keeps t v out of E, k*(t v), depends on t as follows:
+//   c > 0 (ahead):   it decreases with t, and stays above c / (1 + c), its limit as t -> inf;
+//   c < 0 (behind):  it never decreases with t (E(k) is convex for k <= 0, with the pivot on its
+//                    boundary), towards its limit -|c| / (1 + |c|);
+//   c = 0:           0 for every t.
+// The field's builder uses both to skip rays that cannot lower a grid point's k.
+
+// A lower bound of quadric_k_for_point at every point t v (t > 0) of a ray with dot(v, n) = c > 0:
+// c / (1 + c), lowered by 2^-14 of itself and 2^-20 to cover the float32 rounding of the solve
+// (whose own margin is 2^-18) and of c.
+float quadric_k_floor_ahead(float c) {
+    return c / (1.0 + c) * 0.99993896484375 - 9.5367431640625e-07;
+}
+
+// For a ray with dot(v, n) = c < 0 and a bound -1 <= k_bound < 0: a distance (in the conic's unit) beyond
+// which every point t v has quadric_k_for_point(t v) >= k_bound; +inf where the ray has none
+// (k_bound at or above the limit -|c| / (1 + |c|), or c >= 0). It solves k*(t v) = k' for t, with k'
+// raised above k_bound by 2^-14 of |k_bound| and 2^-20 for the float32 rounding: from
+// g = 0 at (rho, z) = (t s, t c), s^2 = 1 - c^2,   t = c k' / ((1 - c^2) k'^2 - 2 c^2 k' - c^2).
+// Beyond it the points are outside the k = -1 ball too (k* > -1 there), so a hit there is valid.
+float quadric_k_reach_behind(float c, float k_bound) {
+    float k = k_bound + abs(k_bound) * 6.103515625e-05 + 9.5367431640625e-07;
+    float c2 = c * c;
+    float den = (1.0 - c2) * k * k - 2.0 * c2 * k - c2;
+    return (c < 0.0 && k > -1.0 && k < 0.0 && den > 0.0) ? c * k / den : QT_QUADRIC_INF;
+}
+
 #endif

@@ -7,7 +7,7 @@
 layout(local_size_x = 64) in;
 
 struct QuadricCase {
-    vec4 kq;  // x: k, y: qx, z: qy (inputs of quadric_k_for_point), w: unused
+    vec4 kq;  // x: k, y: qx, z: qy (inputs of quadric_k_for_point), w: c = dot(v, n) of a ray from the pivot
     vec4 n;   // xyz: unit axis
     vec4 q;   // xyz: point relative to the pivot
     vec4 v;   // xyz: unit ray direction
@@ -16,6 +16,7 @@ struct QuadricResult {
     vec4 r;     // x: quadric_in_empty_side(k, n, q) (0/1), y: quadric_step(k, n, q, v),
                 // z: quadric_k_for_point(qx, qy), w: quadric_in_empty_side(kb, n, q) (0/1)
     vec4 coef;  // xyz: quadric_coefficients(k), w: kb = quadric_k_for_point of q itself
+    vec4 ray;   // x: quadric_k_floor_ahead(c), y: quadric_k_reach_behind(c, k), zw: unused
 };
 layout(binding = 0, std430) readonly buffer Cases { QuadricCase cases[]; };
 layout(binding = 1, std430) writeonly buffer Results { QuadricResult results[]; };
@@ -37,4 +38,5 @@ void main() {
     bool side_b = quadric_in_empty_side(kb, n, q);
     results[i].r = vec4(side ? 1.0 : 0.0, step, kp, side_b ? 1.0 : 0.0);
     results[i].coef = vec4(quadric_coefficients(k), kb);
+    results[i].ray = vec4(quadric_k_floor_ahead(c.kq.w), quadric_k_reach_behind(c.kq.w, k), 0.0, 0.0);
 }

@@ -53,8 +53,9 @@ struct Case {
 struct Result {
   float side, step, kp, side_b;  // see quadric_eval.comp
   float a, b, c, kb;
+  float floor_ahead, reach_behind, unused[2];
 };
-static_assert(sizeof(Case) == 64 && sizeof(Result) == 32);
+static_assert(sizeof(Case) == 64 && sizeof(Result) == 48);
 
 Case make_case(float k, dvec3 n, dvec3 q, dvec3 v, float qx = 0, float qy = 0) {
   return {{k, qx, qy, 0},
@@ -795,6 +796,111 @@ TEST_F(QuadricMathTest, KSolveIsSafeAndLargest) {
                 r.name, r.n, r.unsafe, r.not_largest, r.gap_sum / r.n);
   EXPECT_EQ(rules[1].unsafe, 0);
   EXPECT_EQ(rules[1].not_largest, 0);
+}
+
+// The k solve along a ray from the pivot, as the field's builder uses it to skip rays
+// (quadric_k_floor_ahead, quadric_k_reach_behind; docs/quadric-math.md, section 6, "Along a ray").
+// For rays in every direction c = dot(v, n) and bounds k_b in [-1, 0), against the bisection oracle
+// at points t v, t from 1e-4 to 1e4 (conic units):
+//   ahead (c > 0): every point's largest k, and quadric_k_for_point there, is at least the floor;
+//   behind (c < 0): beyond the reach, every point's largest k, and quadric_k_for_point there, is at
+//   least k_b (so the point is outside the k = -1 ball too); the reach is at least the distance where
+//   the oracle's k crosses k_b (found by bisection in t), and the oracle's k at the reach exceeds k_b
+//   by at most 2e-4 |k_b| + 2e-6 (the bound's own margin is 6.1e-5 |k_b| + 9.5e-7; near k's limit
+//   behind, where k changes slowly with t, that margin moves the reach well beyond the crossing, which
+//   the test prints); where it is +inf,
+//   the oracle's k stays below k_b + 1e-3 up to t = 1e4;
+//   and the largest k never decreases along a ray behind and never increases along a ray ahead (the
+//   builder's rule for a ray out of steps relies on it).
+TEST_F(QuadricMathTest, KAlongARayIsBoundedAsTheBuilderSkipsRays) {
+  Gen gen(91);
+  struct Ray {
+    double c, kb;
+  };
+  std::vector<Ray> rays;
+  for (double c : {1.0, 0.999999, 0.5, 1e-6, -1e-6, -0.5, -0.999999, -1.0})
+    for (double kb : {-1.0, -0.75, -0.5, -0.3, -0.1, -1e-3}) rays.push_back({c, kb});
+  for (int i = 0; i < 1500; ++i) {
+    const double c = double(float(gen.uni(-1, 1)));
+    const double limit = -std::abs(c) / (1 + std::abs(c));  // k's limit behind, for bounds near it
+    const double kb = gen.pick(4) == 0 ? double(float(limit * (1 + gen.uni(-0.05, 0.05)))) : double(float(gen.uni(-1, 0)));
+    rays.push_back({c, std::min(kb, -1e-6)});
+  }
+  constexpr int kSamples = 49;  // t = 10^(-4 + j/6)
+  auto t_of = [](int j) { return std::pow(10.0, -4 + j / 6.0); };
+  std::vector<Case> cases;
+  for (const Ray& r : rays) {
+    const double s = std::sqrt(std::max(0.0, 1 - r.c * r.c));
+    for (int j = 0; j < kSamples; ++j) {
+      Case cs = make_case(float(r.kb), dvec3(0, 0, 1), dvec3(0.0), dvec3(0, 0, 1), float(t_of(j) * s), float(t_of(j) * r.c));
+      cs.kq[3] = float(r.c);
+      cases.push_back(cs);
+    }
+  }
+  const auto res = evaluate(cases);
+
+  int floor_unsafe = 0, floor_unsafe_f32 = 0, reach_unsafe = 0, reach_unsafe_f32 = 0, reach_loose = 0;
+  int missed_cut = 0, not_monotone = 0, finite = 0, ahead = 0;
+  double worst_floor_gap = 0, worst_reach_ratio = 0;
+  for (std::size_t r = 0; r < rays.size(); ++r) {
+    const double c = double(float(rays[r].c)), kb = double(float(rays[r].kb));
+    const double s = std::sqrt(std::max(0.0, 1 - c * c));
+    const Result& first = res[r * kSamples];
+    double prev = c > 0 ? kInf : -kInf, inf_k = kInf;
+    for (int j = 0; j < kSamples; ++j) {
+      const std::size_t i = r * kSamples + std::size_t(j);
+      const double qx = cases[i].kq[1], qy = cases[i].kq[2];
+      const double k = k_by_bisection(qx, qy);  // -inf inside the k = -1 ball
+      const double kp = res[i].kp;
+      if (c > 0 && qy > 0) {
+        inf_k = std::min(inf_k, k);
+        if (k < first.floor_ahead) ++floor_unsafe;
+        if (kp < first.floor_ahead) ++floor_unsafe_f32;
+      }
+      if (c < 0 && qy < 0 && double(t_of(j)) >= first.reach_behind) {
+        if (!(k >= kb)) ++reach_unsafe;
+        if (!(kp >= kb)) ++reach_unsafe_f32;
+      }
+      if (c != 0 && qx > 0 && (c > 0 ? k > prev + 1e-12 : k < prev - 1e-12)) ++not_monotone;
+      prev = k;
+    }
+    if (c > 0 && s > 0) {
+      ++ahead;
+      worst_floor_gap = std::max(worst_floor_gap, inf_k - first.floor_ahead);
+    }
+    if (c < 0 && s > 0) {
+      auto k_at = [&](double t) { return k_by_bisection(t * s, t * c); };
+      if (std::isinf(first.reach_behind)) {
+        if (k_at(1e4) >= kb + 1e-3) ++missed_cut;
+      } else {
+        ++finite;
+        double lo = 0, hi = double(first.reach_behind);  // the crossing, k_at(t) = kb, by bisection
+        if (k_at(hi) >= kb) {
+          for (int it = 0; it < 200; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (k_at(mid) >= kb ? hi : lo) = mid;
+          }
+          worst_reach_ratio = std::max(worst_reach_ratio, double(first.reach_behind) / hi);
+          if (k_at(double(first.reach_behind)) - kb > 2e-4 * std::abs(kb) + 2e-6) ++reach_loose;
+        } else {
+          ++reach_unsafe;  // the reach itself is before the crossing
+        }
+      }
+    }
+  }
+  EXPECT_EQ(floor_unsafe, 0) << "a point ahead with a largest k below quadric_k_floor_ahead";
+  EXPECT_EQ(floor_unsafe_f32, 0) << "quadric_k_for_point below quadric_k_floor_ahead";
+  EXPECT_EQ(reach_unsafe, 0) << "a point beyond quadric_k_reach_behind with a largest k below the bound";
+  EXPECT_EQ(reach_unsafe_f32, 0) << "quadric_k_for_point below the bound beyond quadric_k_reach_behind";
+  EXPECT_EQ(reach_loose, 0);
+  EXPECT_EQ(missed_cut, 0);
+  EXPECT_EQ(not_monotone, 0);
+  EXPECT_GT(finite, 200);
+  EXPECT_LT(worst_floor_gap, 1e-3);
+  std::printf("  k along rays: %zu rays x %d points; ahead (%d rays): the floor is below every point's k by at "
+              "most %.3g at t = 1e4; behind (%d finite reaches): reach / crossing at most %.6f; %d unsafe\n",
+              rays.size(), kSamples, ahead, worst_floor_gap, finite, worst_reach_ratio,
+              floor_unsafe + floor_unsafe_f32 + reach_unsafe + reach_unsafe_f32);
 }
 
 }  // namespace

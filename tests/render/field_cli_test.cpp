@@ -186,14 +186,25 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
   EXPECT_GT(in_e_without_margin, 0u);
 }
 
-// The rays of a grid point that an earlier ray has already left without a quadric are not traced
-// (FieldSettings::skip_invalid_points). The field must be the same, texel for texel: built both
-// ways, pruned and unpruned, on a scene where most grid points end without a quadric (paper model 8,
-// a lattice of spheres) and on one with a smooth union (demo).
-TEST_F(FieldCli, SkippingTheRaysOfPointsWithoutAQuadricChangesNothing) {
-  for (const char* name : {"paper/model8.json", "demo.json"}) {
+// Rays that cannot lower their grid point's k are not traced, or not to the end
+// (FieldSettings::skip_rays): the rays of a point that an earlier ray has already left without a
+// quadric, rays ahead of the point once its min is below every k they can add, and rays behind it
+// beyond the distance where every k they can add is above its min. The field must be the same,
+// texel for texel: built both ways, pruned and unpruned, on a scene where most grid points end
+// without a quadric (paper model 8, a lattice of spheres, also with the stored distance as the
+// quadrics' unit, which scales the distances behind), on one with a smooth union (demo) and on one of
+// boxes and cylinders (paper model 5).
+TEST_F(FieldCli, SkippingRaysThatCannotLowerKChangesNothing) {
+  struct Case {
+    const char* name;
+    bool distance_unit;
+  };
+  for (const Case& c : {Case{"paper/model8.json", false}, Case{"paper/model8.json", true}, Case{"demo.json", false},
+                        Case{"paper/model5.json", false}}) {
+    const std::string name = c.name;
     for (const bool prune : {true, false}) {
-      SCOPED_TRACE(::testing::Message() << name << (prune ? ", pruned" : ", unpruned"));
+      SCOPED_TRACE(::testing::Message() << name << (c.distance_unit ? ", unit distance" : "")
+                                        << (prune ? ", pruned" : ", unpruned"));
       const auto sc = scene::load_scene(kScenes + "/" + name);
       render::PruneOptions options;
       options.grid = scene::auto_prune_settings();
@@ -204,21 +215,31 @@ TEST_F(FieldCli, SkippingTheRaysOfPointsWithoutAQuadricChangesNothing) {
       settings.prune = prune;
       settings.field.resolution = 10;
       settings.field.rays = 300;
+      settings.field.distance_unit = c.distance_unit;
       const auto skipping = render::make_field(ctx(), shader, settings);
       EXPECT_EQ(skipping->eval(), prune ? render::SceneEval::pruned : render::SceneEval::inline_glsl);
-      settings.field.skip_invalid_points = false;
+      settings.field.skip_rays = false;
       const auto tracing_all = render::make_field(ctx(), shader, settings);
       EXPECT_EQ(render::scene_eval_name(skipping->eval()), render::scene_eval_name(tracing_all->eval()));
       const std::vector<float> a = skipping->download(), b = tracing_all->download();
       ASSERT_EQ(a.size(), b.size());
-      std::size_t differing = 0, invalid = 0;
+      std::size_t differing = 0, invalid = 0, negative = 0;
       for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i];
-      for (const auto& point : render::decode_field(a)) invalid += !point.valid;
+      for (const auto& point : render::decode_field(a)) {
+        invalid += !point.valid;
+        negative += point.valid && point.k < 0;
+      }
       EXPECT_EQ(differing, 0u);
-      std::printf("  %s, %s: %zu of %zu grid points without a quadric\n", name, prune ? "pruned" : "unpruned",
-                  invalid, a.size() / 4);
-      if (std::string(name) == "paper/model8.json") {
-        EXPECT_GT(invalid, a.size() / 4 / 4);  // the skip is exercised
+      std::printf("  %s%s, %s: %zu of %zu grid points without a quadric, %zu with k < 0\n", name.c_str(),
+                  c.distance_unit ? " (unit distance)" : "", prune ? "pruned" : "unpruned", invalid, a.size() / 4,
+                  negative);
+      // The skips are exercised: points left without a quadric (their other rays are not traced),
+      // and points whose min falls below 0, after which no ray ahead of them is traced and the rays
+      // behind them stop early.
+      if (name == "paper/model8.json" && !c.distance_unit) {
+        EXPECT_GT(invalid, a.size() / 4 / 4);  // (none of its valid points has k < 0 at this resolution)
+      } else {
+        EXPECT_GT(negative, a.size() / 4 / 20);
       }
     }
   }
