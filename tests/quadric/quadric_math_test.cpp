@@ -808,8 +808,7 @@ TEST_F(QuadricMathTest, KSolveIsSafeAndLargest) {
 //   the oracle's k crosses k_b (found by bisection in t), and the oracle's k at the reach exceeds k_b
 //   by at most 2e-4 |k_b| + 2e-6 (the bound's own margin is 6.1e-5 |k_b| + 9.5e-7; near k's limit
 //   behind, where k changes slowly with t, that margin moves the reach well beyond the crossing, which
-//   the test prints); where it is +inf,
-//   the oracle's k stays below k_b + 1e-3 up to t = 1e4;
+//   the test prints); where it is +inf, the oracle's k stays below k_b + 1e-3 up to t = 1e4;
 //   and the largest k never decreases along a ray behind and never increases along a ray ahead (the
 //   builder's rule for a ray out of steps relies on it).
 TEST_F(QuadricMathTest, KAlongARayIsBoundedAsTheBuilderSkipsRays) {
@@ -823,7 +822,8 @@ TEST_F(QuadricMathTest, KAlongARayIsBoundedAsTheBuilderSkipsRays) {
   for (int i = 0; i < 1500; ++i) {
     const double c = double(float(gen.uni(-1, 1)));
     const double limit = -std::abs(c) / (1 + std::abs(c));  // k's limit behind, for bounds near it
-    const double kb = gen.pick(4) == 0 ? double(float(limit * (1 + gen.uni(-0.05, 0.05)))) : double(float(gen.uni(-1, 0)));
+    const double kb = gen.pick(4) == 0 ? double(float(limit * (1 + gen.uni(-0.05, 0.05))))
+                                       : double(float(gen.uni(-1, 0)));
     rays.push_back({c, std::min(kb, -1e-6)});
   }
   constexpr int kSamples = 49;  // t = 10^(-4 + j/6)
@@ -832,7 +832,8 @@ TEST_F(QuadricMathTest, KAlongARayIsBoundedAsTheBuilderSkipsRays) {
   for (const Ray& r : rays) {
     const double s = std::sqrt(std::max(0.0, 1 - r.c * r.c));
     for (int j = 0; j < kSamples; ++j) {
-      Case cs = make_case(float(r.kb), dvec3(0, 0, 1), dvec3(0.0), dvec3(0, 0, 1), float(t_of(j) * s), float(t_of(j) * r.c));
+      const double t = t_of(j);
+      Case cs = make_case(float(r.kb), dvec3(0, 0, 1), dvec3(0.0), dvec3(0, 0, 1), float(t * s), float(t * r.c));
       cs.kq[3] = float(r.c);
       cases.push_back(cs);
     }
