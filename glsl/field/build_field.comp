@@ -131,8 +131,8 @@ void main() {
         float t_exit = min(min(t_far.x, t_far.y), t_far.z);
 #ifdef QT_FIELD_SKIP_RAYS
         // Behind: beyond this distance every k the ray can add is at least the min so far, so it
-        // stops there as if it left the box.
-        if (c < 0.0 && known < 0.0) t_exit = min(t_exit, quadric_k_reach_behind(c, known) * unit);
+        // stops there as if it left the box (+inf where no distance does: ahead, or a min of 0 or more).
+        t_exit = min(t_exit, quadric_k_reach_behind(c, known) * unit);
 #endif
 
         // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
