@@ -78,10 +78,10 @@ struct FieldParams {
 // layers times a range of rays), each its own submission, so that a long build can report progress
 // and be cancelled between chunks, and no dispatch exceeds the work-group count limits.
 struct FieldRayChunk {
-    uint first_ray;  // the chunk's rays: first_ray .. first_ray + ray_count - 1
+    uint first_ray;   // the chunk's rays j = 0 .. ray_count - 1 are the directions first_ray + j ray_stride
     uint ray_count;
-    uint first_z;    // its grid-point layers: first_z .. first_z + (dispatched z groups) - 1
-    uint unused;
+    uint first_z;     // its grid-point layers: first_z .. first_z + (dispatched z groups) - 1
+    uint ray_stride;  // 1, or the pilot's stride (FieldSettings::pilot_stride)
 };
 
 // Descriptor bindings (set 0) and work-group size of the field build (field/build_field.comp).

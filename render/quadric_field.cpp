@@ -191,15 +191,22 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     const std::uint32_t max_rays = std::max<std::uint32_t>(1, 65535u * G / l.res.x / L) * block;
     const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
     const std::size_t total = std::size_t(l.res.z) * ray_chunks;
+    const std::uint32_t pilot = settings.skip_rays ? settings.pilot_stride : 0;
     std::size_t done = 0;
     for (std::uint32_t z = 0; z < l.res.z; ++z)
       for (std::uint32_t first = 0; first < rays; first += max_rays) {
-        const gpu::FieldRayChunk chunk{first, std::min(max_rays, rays - first), z, 0};
-        const std::uint32_t groups =
-            std::uint32_t((std::uint64_t(invocations_per_point(chunk.ray_count)) * l.res.x + G - 1) / G);
-        ms += timed([&](vk::CommandBuffer cb) {
-          passes.rays->dispatch(cb, groups, l.res.y, 1, std::as_bytes(std::span(&chunk, 1)));
-        });
+        const std::uint32_t count = std::min(max_rays, rays - first);
+        const auto dispatch = [&](const gpu::FieldRayChunk& chunk) {
+          const std::uint32_t groups =
+              std::uint32_t((std::uint64_t(invocations_per_point(chunk.ray_count)) * l.res.x + G - 1) / G);
+          ms += timed([&](vk::CommandBuffer cb) {
+            passes.rays->dispatch(cb, groups, l.res.y, 1, std::as_bytes(std::span(&chunk, 1)));
+          });
+        };
+        // The pilot (FieldSettings::pilot_stride): every stride-th ray of the chunk first, so that the
+        // skips of the full pass below start from a min close to the final one.
+        if (pilot > 1 && count >= 2 * pilot) dispatch({first, (count + pilot - 1) / pilot, z, pilot});
+        dispatch({first, count, z, 1});
         if (report && *report) (*report)(++done, total);
       }
     ms += timed([&](vk::CommandBuffer cb) { passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1); });

@@ -33,6 +33,11 @@ struct FieldSettings {
   // (docs/tracers.md, "Rays the build does not trace"). The field is the same; false only for the
   // test that checks that.
   bool skip_rays = true;
+  // With skip_rays, the ray pass of each layer of grid points first traces every pilot_stride-th
+  // direction (a spread subset: the directions follow a curve over the sphere), then all of them, so
+  // that the full pass starts from a min close to the final one and skips more rays (docs/tracers.md,
+  // "The pilot rays"). The field is the same whatever the order; 0 or 1: no pilot.
+  std::uint32_t pilot_stride = 64;
 };
 
 // --field-unit's values: "world" or "distance".

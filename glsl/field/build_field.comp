@@ -10,7 +10,9 @@
 //                         order-preserving integer encoding of the float. With QT_FIELD_SKIP_RAYS,
 //                         rays that cannot lower the point's minimum are not traced, or not to the
 //                         end: those of a point already left without a quadric, and those that the
-//                         k bounds along a ray (quadric/quadric.glsl) rule out.
+//                         k bounds along a ray (quadric/quadric.glsl) rule out. The host first runs
+//                         this pass on a pilot, every ray_stride-th direction (FieldRayChunk), so that
+//                         the full pass starts from a min close to the final one.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
 // code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
@@ -110,7 +112,7 @@ void main() {
     for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
         uint ray = first + j * QT_FIELD_RAY_INTERLEAVE;
         if (ray >= chunk.ray_count) break;
-        vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + ray)).xyz;
+        vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + ray * chunk.ray_stride)).xyz;
         float c = dot(v, n);  // > 0: towards the nearest surface
         float k_floor = quadric_k_floor_ahead(c);  // every k this ray can add, if c > 0
 #ifdef QT_FIELD_SKIP_RAYS

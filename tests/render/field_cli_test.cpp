@@ -187,7 +187,7 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
 }
 
 // Rays that cannot lower their grid point's k are not traced, or not to the end
-// (FieldSettings::skip_rays): the rays of a point that an earlier ray has already left without a
+// (FieldSettings::skip_rays, with or without the pilot rays of FieldSettings::pilot_stride): the rays of a point that an earlier ray has already left without a
 // quadric, rays ahead of the point once its min is below every k they can add, and rays behind it
 // beyond the distance where every k they can add is above its min. The field must be the same,
 // texel for texel: built both ways, pruned and unpruned, on a scene where most grid points end
@@ -218,13 +218,22 @@ TEST_F(FieldCli, SkippingRaysThatCannotLowerKChangesNothing) {
       settings.field.distance_unit = c.distance_unit;
       const auto skipping = render::make_field(ctx(), shader, settings);
       EXPECT_EQ(skipping->eval(), prune ? render::SceneEval::pruned : render::SceneEval::inline_glsl);
+      ASSERT_GT(settings.field.pilot_stride, 1u);  // by default, a pilot of 5 rays runs first
+      ASSERT_GE(settings.field.rays, 2 * settings.field.pilot_stride);
+      settings.field.pilot_stride = 0;
+      const auto without_pilot = render::make_field(ctx(), shader, settings);
       settings.field.skip_rays = false;
       const auto tracing_all = render::make_field(ctx(), shader, settings);
       EXPECT_EQ(render::scene_eval_name(skipping->eval()), render::scene_eval_name(tracing_all->eval()));
-      const std::vector<float> a = skipping->download(), b = tracing_all->download();
+      const std::vector<float> a = skipping->download(), b = tracing_all->download(), d = without_pilot->download();
       ASSERT_EQ(a.size(), b.size());
-      std::size_t differing = 0, invalid = 0, negative = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) differing += a[i] != b[i];
+      ASSERT_EQ(a.size(), d.size());
+      std::size_t differing = 0, differing_pilot = 0, invalid = 0, negative = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        differing += a[i] != b[i];
+        differing_pilot += a[i] != d[i];
+      }
+      EXPECT_EQ(differing_pilot, 0u);
       for (const auto& point : render::decode_field(a)) {
         invalid += !point.valid;
         negative += point.valid && point.k < 0;
