@@ -109,6 +109,11 @@ void main() {
 
     uint first = invocation / QT_FIELD_RAY_INTERLEAVE * per_block + invocation % QT_FIELD_RAY_INTERLEAVE;
     float k_min = K_NO_HIT;  // over this invocation's rays
+#ifdef QT_FIELD_SKIP_RAYS
+    // The point's min so far (the other invocations' rays, the pilot's among them), read once: an
+    // atomic per ray cost lavapipe a quarter of model 8's pruned build (docs/tracers.md, "The pilot rays").
+    float known0 = unordered(atomicOr(k_bits[slot], 0u));
+#endif
     for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
         uint ray = first + j * QT_FIELD_RAY_INTERLEAVE;
         if (ray >= chunk.ray_count) break;
@@ -116,11 +121,11 @@ void main() {
         float c = dot(v, n);  // > 0: towards the nearest surface
         float k_floor = quadric_k_floor_ahead(c);  // every k this ray can add, if c > 0
 #ifdef QT_FIELD_SKIP_RAYS
-        // Rays that cannot lower the point's min so far (this invocation's and, through an atomic
-        // read, the others') cannot change its k, and are not traced or not to the end: the field is
+        // Rays that cannot lower the point's min so far (this invocation's and, read before its first
+        // ray, the others') cannot change its k, and are not traced or not to the end: the field is
         // the same, whatever order the rays run in (tested). lavapipe ends the loops for a SIMD group
         // whose lanes, rays of one point, all stop.
-        float known = min(k_min, unordered(atomicOr(k_bits[slot], 0u)));
+        float known = min(k_min, known0);
         // A point that another ray has left without a quadric keeps none whatever this ray meets.
         if (known < K_VALID_MIN) break;
         // Ahead: every k this ray can add is above k_floor.
