@@ -36,10 +36,10 @@ struct PruneOptions {
   int min_primitives = 20;
   // --prune-field-min: the quadric field's build evaluates smaller scenes inline even when their
   // renders are pruned. The build's rays do little besides evaluating the scene, so the
-  // interpreter's fixed cost weighs more there: on lavapipe, random scenes of 24-40 primitives built
-  // their fields 0.65-1.02 times as fast through the tape, paper model 2 (24) 0.53-0.80 times, and
-  // scenes of 48-64 primitives 0.86-1.47 times (docs/pruning.md, §6).
-  int field_min_primitives = 48;
+  // interpreter's fixed cost weighs more there: on lavapipe, random scenes of 24 and 28 primitives
+  // built their fields 0.78-1.20 times as fast through the tape, paper model 2 (24) 0.73-0.86 times,
+  // and scenes of 32-48 primitives 0.96-1.62 times (docs/pruning.md, §6).
+  int field_min_primitives = 32;
   // Also build the guards candidate (--prune-mode guards): the guarded inline code and the trees'
   // masks. Only that mode uses them, and on paper model 8 the masks alone took longer than the grid.
   bool guards = false;

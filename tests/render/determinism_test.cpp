@@ -26,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-// 24 primitives (above the default --prune-min of 20, below the default --prune-field-min of 48, which
+// 24 primitives (above the default --prune-min of 20, below the default --prune-field-min of 32, which
 // the pruned runs lower so that the field's build is pruned too) in a loose 4 x 3 x 2 lattice, mixed kinds.
 std::string lattice_scene() {
   std::string children;

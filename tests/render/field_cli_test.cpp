@@ -269,7 +269,7 @@ TEST_F(FieldCli, AFieldBelowPruneFieldMinIsBuiltUnpruned) {
   const auto by_default = render::scene_shader(sc, options);
   EXPECT_TRUE(by_default.prune);
   EXPECT_FALSE(by_default.prune_field);
-  EXPECT_TRUE(contains(by_default.field_prune_note, "--prune-field-min 48")) << by_default.field_prune_note;
+  EXPECT_TRUE(contains(by_default.field_prune_note, "--prune-field-min 32")) << by_default.field_prune_note;
   EXPECT_EQ(render::scene_eval(by_default, true, false), render::SceneEval::pruned);  // the render is pruned
   options.field_min_primitives = 0;
   const auto forced = render::scene_shader(sc, options);
@@ -296,7 +296,7 @@ TEST_F(FieldCli, AFieldBelowPruneFieldMinIsBuiltUnpruned) {
                        dir + "/s.json"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "scene evaluated inline")) << r.output;
-  EXPECT_TRUE(contains(r.output, "not pruned: the scene has 24 primitives, fewer than --prune-field-min 48")) << r.output;
+  EXPECT_TRUE(contains(r.output, "not pruned: the scene has 24 primitives, fewer than --prune-field-min 32")) << r.output;
   auto f = run_qtrace({"field", kScenes + "/paper/model2.json", "--field-res", "8", "--field-rays", "64",
                        "--prune-field-min", "0"});
   ASSERT_EQ(f.exit_code, 0) << f.output;
