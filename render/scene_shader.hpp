@@ -31,9 +31,10 @@ struct PruneOptions {
   scene::PruneSettings grid;     // --prune-res: cells along the longest axis (default: docs/pruning.md)
   // --prune-min: smaller scenes are evaluated inline even with pruning on. The tape interpreter
   // costs a fixed amount per evaluation (a cell lookup, two texel fetches per leaf, the stack), so
-  // it wins only where the scene is large enough: on lavapipe, paper models 0, 1, 3 and 4 (5-19
-  // primitives) ran 0.68-1.07 times as fast pruned, model 2 (24) 1.04 times (docs/pruning.md).
-  int min_primitives = 20;
+  // it wins only where the scene is large enough: on lavapipe, paper model 2 and random scenes of 24
+  // primitives rendered 0.86-1.01 times as fast pruned, scenes of 28 primitives 0.98-1.08 times and
+  // of 32 primitives 1.05-1.14 times (docs/pruning.md, §6).
+  int min_primitives = 28;
   // --prune-field-min: the quadric field's build evaluates smaller scenes inline even when their
   // renders are pruned. The build's rays do little besides evaluating the scene, so the
   // interpreter's fixed cost weighs more there: on lavapipe, random scenes of 24 and 28 primitives

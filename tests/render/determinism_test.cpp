@@ -1,7 +1,7 @@
 // The same scene and options give the same files, byte for byte: every output of `qtrace render`
 // (colour PNG, --depth, --normal and --aov EXR) for every method, across runs and across tile sizes
 // (one dispatch per tile), with the quadric field built on the GPU, and with pruning on and off for a
-// scene above --prune-min. A render is a pure function of its inputs; a race in the field build (its
+// scene pruned (--prune-min lowered). A render is a pure function of its inputs; a race in the field build (its
 // k is a min over the rays, taken with an atomic min, which is order-free) or a timestamp in a file
 // header would break that, as OpenImageIO's EXR capture date once did. And the timed frames, which
 // use a pipeline variant without the outputs' code, trace exactly what the frame with outputs traced.
@@ -26,8 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_qtrace;
 
-// 24 primitives (above the default --prune-min of 20, below the default --prune-field-min of 32, which
-// the pruned runs lower so that the field's build is pruned too) in a loose 4 x 3 x 2 lattice, mixed kinds.
+// 24 primitives (below the defaults --prune-min 28 and --prune-field-min 32, which the pruned runs
+// lower so that the render and the field's build are pruned) in a loose 4 x 3 x 2 lattice, mixed kinds.
 std::string lattice_scene() {
   std::string children;
   for (int i = 0; i < 24; ++i) {

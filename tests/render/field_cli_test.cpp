@@ -255,7 +255,8 @@ TEST_F(FieldCli, SkippingRaysThatCannotLowerKChangesNothing) {
 }
 
 // --prune-field-min: a scene above --prune-min but below --prune-field-min (paper model 2, 24
-// primitives, against the defaults 20 and 48) renders pruned, and its field is built unpruned; with
+// primitives, with --prune-min 20, below the default --prune-min 28, and the default --prune-field-min
+// 32) renders pruned, and its field is built unpruned; with
 // --prune-field-min 0 the build runs the tape. Both fields hold the same distances to within float
 // rounding (the tape and the inlined code evaluate the same formulas), and `qtrace field` says why
 // its build was not pruned.
@@ -264,7 +265,8 @@ TEST_F(FieldCli, AFieldBelowPruneFieldMinIsBuiltUnpruned) {
   ASSERT_EQ(sc.primitive_count, 24);
   render::PruneOptions options;
   options.grid = scene::auto_prune_settings();
-  ASSERT_LT(options.min_primitives, sc.primitive_count);
+  ASSERT_GT(options.min_primitives, sc.primitive_count);  // by default model 2 stays inlined
+  options.min_primitives = 20;
   ASSERT_GT(options.field_min_primitives, sc.primitive_count);
   const auto by_default = render::scene_shader(sc, options);
   EXPECT_TRUE(by_default.prune);
@@ -292,13 +294,13 @@ TEST_F(FieldCli, AFieldBelowPruneFieldMinIsBuiltUnpruned) {
   EXPECT_EQ(far_apart, 0u);
 
   const auto dir = test::temp_dir("field-min");
-  auto r = run_qtrace({"field", kScenes + "/paper/model2.json", "--field-res", "8", "--field-rays", "64", "--stats",
-                       dir + "/s.json"});
+  auto r = run_qtrace({"field", kScenes + "/paper/model2.json", "--prune-min", "20", "--field-res", "8", "--field-rays",
+                       "64", "--stats", dir + "/s.json"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "scene evaluated inline")) << r.output;
   EXPECT_TRUE(contains(r.output, "not pruned: the scene has 24 primitives, fewer than --prune-field-min 32")) << r.output;
-  auto f = run_qtrace({"field", kScenes + "/paper/model2.json", "--field-res", "8", "--field-rays", "64",
-                       "--prune-field-min", "0"});
+  auto f = run_qtrace({"field", kScenes + "/paper/model2.json", "--prune-min", "20", "--field-res", "8", "--field-rays",
+                       "64", "--prune-field-min", "0"});
   ASSERT_EQ(f.exit_code, 0) << f.output;
   EXPECT_TRUE(contains(f.output, "scene evaluated pruned")) << f.output;
 }
