@@ -1,10 +1,11 @@
 // The same scene and options give the same files, byte for byte: every output of `qtrace render`
 // (colour PNG, --depth, --normal and --aov EXR) for every method, across runs and across tile sizes
-// (one dispatch per tile), with the quadric field built on the GPU, and with pruning on and off for a
-// scene pruned (--prune-min lowered). A render is a pure function of its inputs; a race in the field build (its
-// k is a min over the rays, taken with an atomic min, which is order-free) or a timestamp in a file
-// header would break that, as OpenImageIO's EXR capture date once did. And the timed frames, which
-// use a pipeline variant without the outputs' code, trace exactly what the frame with outputs traced.
+// (one dispatch per tile), with the quadric field built on the GPU, and with pruning on (--prune-min
+// lowered for this small scene) and off. A render is a pure function of its inputs; a race in the
+// field build (its k is a min over the rays, taken with an atomic min, which is order-free) or a
+// timestamp in a file header would break that, as OpenImageIO's EXR capture date once did. And the
+// timed frames, which use a pipeline variant without the outputs' code, trace exactly what the frame
+// with outputs traced.
 #include <cstring>
 #include <filesystem>
 #include <fstream>

@@ -187,10 +187,11 @@ TEST_F(FieldCli, TheBuildsOwnHitsLieOutsideTheEmptySides) {
 }
 
 // Rays that cannot lower their grid point's k are not traced, or not to the end
-// (FieldSettings::skip_rays, with or without the pilot rays of FieldSettings::pilot_stride): the rays of a point that an earlier ray has already left without a
-// quadric, rays ahead of the point once its min is below every k they can add, and rays behind it
-// beyond the distance where every k they can add is above its min. The field must be the same,
-// texel for texel: built both ways, pruned and unpruned, on a scene where most grid points end
+// (FieldSettings::skip_rays, with or without the pilot rays of FieldSettings::pilot_stride): the rays
+// of a point that an earlier ray has already left without a quadric, rays ahead of the point once its
+// min is below every k they can add, and rays behind it beyond the distance where every k they can
+// add is above its min. The field must be the same, texel for texel: built all three ways (skips and
+// pilot, skips alone, every ray traced), pruned and unpruned, on a scene where most grid points end
 // without a quadric (paper model 8, a lattice of spheres, also with the stored distance as the
 // quadrics' unit, which scales the distances behind), on one with a smooth union (demo) and on one of
 // boxes and cylinders (paper model 5).
