@@ -111,7 +111,8 @@ void main() {
     float k_min = K_NO_HIT;  // over this invocation's rays
 #ifdef QT_FIELD_SKIP_RAYS
     // The point's min so far (the other invocations' rays, the pilot's among them), read once: an
-    // atomic per ray cost lavapipe a quarter of model 8's pruned build (docs/tracers.md, "The pilot rays").
+    // atomic per ray cost lavapipe a quarter of model 8's pruned build (docs/tracers.md, "One read of
+    // the point's min per invocation").
     float known0 = unordered(atomicOr(k_bits[slot], 0u));
 #endif
     for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
