@@ -210,6 +210,18 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   // A union of spheres (particles, lattices, molecules: a common large scene) needs no control word,
   // scale or parameters beyond the radius: each leaf is one texel, halving the interpreter's fetches.
   L.spheres = L.flat_min && !affine && !scaled && !negated && L.kinds == std::vector<NodeKind>{NodeKind::sphere};
+  // With one radius for all of them, min_i (|p + o_i| - r) = sqrt(min_i |p + o_i|^2) - r, exactly
+  // in float32 as well (sqrt and the subtraction are monotonic): one square root per evaluation.
+  if (L.spheres) {
+    L.one_radius = true;
+    bool first_leaf = true;
+    for (const ExprNode& n : e.nodes) {
+      if (n.op != ExprOp::leaf) continue;
+      const float w = static_cast<float>(params(s.nodes[static_cast<std::size_t>(n.source)]).p[0] - n.bias);
+      if (first_leaf) L.radius = w, first_leaf = false;
+      L.one_radius = L.one_radius && std::bit_cast<std::uint32_t>(w) == std::bit_cast<std::uint32_t>(L.radius);
+    }
+  }
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
 
   // The programs of the trees the cells use (all of them, or only the full one), one after the
@@ -349,6 +361,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   out += fmt::format("#define QT_TAPE_STACK {}\n#define QT_TAPE_SMOOTH {}\n#define QT_TAPE_MERGE_ONLY {}\n", L.stack,
                      L.smooth ? 1 : 0, merge_only ? 1 : 0);
   out += fmt::format("#define QT_TAPE_FLAT_MIN {}\n#define QT_TAPE_SPHERES {}\n", L.flat_min ? 1 : 0, L.spheres ? 1 : 0);
+  if (L.one_radius) out += fmt::format("#define QT_TAPE_SPHERE_RADIUS {}\n", float_literal(L.radius));
   out += stack_macros(L);
   for (std::size_t i = 0; i < L.kinds.size(); ++i)
     out += fmt::format("#define QT_TAPE_KIND_{} {}u\n", upper(keyword(L.kinds[i])), i + 1);

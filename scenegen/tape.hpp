@@ -23,6 +23,8 @@ struct TapeLayout {
   bool smooth = false;     // smin / smax merges occur
   bool flat_min = false;   // the expression is one min over leaves (every tree then is too)
   bool spheres = false;    // a flat min of translated, unscaled spheres: one texel per instruction
+  bool one_radius = false; // spheres, all with the same radius less bias (`radius`, as float32)
+  float radius = 0.0f;
   std::vector<NodeKind> kinds;  // the leaf kinds that occur; kind code = index + 1
 };
 

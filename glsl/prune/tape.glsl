@@ -99,6 +99,9 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
     // selectors and colours.
     QT_TAPE_STACK_DECLARE
     QT_TAPE_COLOR_DECLARE
+#if QT_TAPE_FLAT_MIN
+    qs0 = uintBitsToFloat(0x7f800000u);  // +inf: each instruction's merge is then min(qs0, leaf)
+#endif
     int base = int(entry.x);
     for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
 #if QT_TAPE_SPHERES
@@ -137,7 +140,7 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
             qc0 = uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz);
 #endif
         }
-        qs0 = i == 0u ? leaf : min(qs0, leaf);
+        qs0 = min(qs0, leaf);
     }
 #else
 #if QT_TAPE_MERGE_ONLY
@@ -160,6 +163,27 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
     return qs0;
 }
 
+#ifdef QT_TAPE_SPHERE_RADIUS
+// A union of spheres of one radius (QT_TAPE_SPHERE_RADIUS, their radius less the bias): the least
+// squared distance to a centre, then one square root, which is the min of the spheres' distances
+// (scenegen/tape.cpp). The distance alone; sdf_color runs qt_tape_eval.
+float qt_tape_eval_one_radius(vec3 p, int cell, bool skip) {
+    uvec4 entry = texelFetch(qt_scene_cells, cell);
+    qt_leaf_evaluations += entry.z;
+    uint count = skip ? 0u : entry.y;
+    float dd = uintBitsToFloat(0x7f800000u);
+    int base = int(entry.x);
+    for (uint i = 0u; i < count; ++i, ++base) {
+        vec3 q = p + uintBitsToFloat(texelFetch(qt_scene_tape, base).xyz);
+        dd = min(dd, dot(q, q));
+    }
+    return sqrt(dd) - QT_TAPE_SPHERE_RADIUS;
+}
+#define QT_TAPE_EVAL_DISTANCE(p, cell, skip) qt_tape_eval_one_radius(p, cell, skip)
+#else
+#define QT_TAPE_EVAL_DISTANCE(p, cell, skip) qt_tape_eval(p, cell, skip, false, unused)
+#endif
+
 float sdf(vec3 p) {
     vec3 unused;
     int cell = qt_tape_entry(p);
@@ -170,10 +194,10 @@ float sdf(vec3 p) {
     bool outside = cell == QT_TAPE_FULL_ENTRY;
     float d = 0.0;
     if (outside) d = qt_inline_sdf(p);
-    float t = qt_tape_eval(p, cell, outside, false, unused);
+    float t = QT_TAPE_EVAL_DISTANCE(p, cell, outside);
     return outside ? d : t;
 #else
-    return qt_tape_eval(p, cell, false, false, unused);
+    return QT_TAPE_EVAL_DISTANCE(p, cell, false);
 #endif
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -340,6 +341,46 @@ TEST(Prune, OnlyAUnionOfPlainSpheresUsesTheOneTexelLayout) {
   EXPECT_FALSE(layout(R"({"type":"rotate","axis":[0,0,1],"deg":30,"children":[)" + b + "]}").spheres);
   EXPECT_FALSE(layout(R"({"type":"smooth_union","k":0.2,"children":[)" + a + "," + b + "]}").spheres);
   EXPECT_TRUE(layout(R"({"type":"union","children":[{"type":"sphere","r":1,"color":[1,0,0]},)" + b + "]}").spheres);  // colours
+}
+
+// Spheres of one radius less bias are evaluated as one square root of the least squared distance
+// (glsl/prune/tape.glsl, QT_TAPE_SPHERE_RADIUS): the layout says so only when every leaf has it, and
+// the shortcut gives the min of the spheres' float32 distances exactly.
+TEST(Prune, SpheresOfOneRadiusAreFoundAndTheirShortcutIsExact) {
+  auto layout = [](const std::string& json) {
+    const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene":1,"root":)" + json + "}", "radius.json");
+    return scene::make_tape(scene::PrunedScene(sc, {8, 0.125})).layout;
+  };
+  const std::string a = R"({"type":"sphere","r":0.5})";
+  const std::string b = R"({"type":"translate","v":[2.5,0,0],"children":[{"type":"sphere","r":0.5}]})";
+  const std::string c = R"({"type":"translate","v":[0,2,0],"children":[{"type":"sphere","r":0.25}]})";
+  const scene::TapeLayout same = layout(R"({"type":"union","children":[)" + a + "," + b + "]}");
+  EXPECT_TRUE(same.one_radius);
+  EXPECT_EQ(same.radius, 0.5f);
+  const scene::TapeLayout offset = layout(R"({"type":"offset","r":0.125,"children":[{"type":"union","children":[)" + a +
+                                          "," + b + "]}]}");
+  EXPECT_TRUE(offset.one_radius);
+  EXPECT_EQ(offset.radius, 0.625f);  // r less the bias of the offset (-0.125)
+  EXPECT_FALSE(layout(R"({"type":"union","children":[)" + a + "," + b + "," + c + "]}").one_radius);
+  EXPECT_FALSE(layout(R"({"type":"union","children":[)" + a + R"(,{"type":"box","size":[1,1,1]}]})").one_radius);
+
+  // min_i (sqrt(|q_i|^2) - r) == sqrt(min_i |q_i|^2) - r in float32, on random points and centres.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-4.0f, 4.0f);
+  const float r = 0.3f;
+  int differ = 0;
+  for (int n = 0; n < 20'000; ++n) {
+    const glm::vec3 p(u(rng), u(rng), u(rng));
+    float least = std::numeric_limits<float>::infinity(), dd = least;
+    for (int i = 0; i < 4; ++i) {
+      const glm::vec3 q = p + glm::vec3(u(rng), u(rng), u(rng));
+      const float d2 = q.x * q.x + q.y * q.y + q.z * q.z;
+      least = std::min(least, std::sqrt(d2) - r);
+      dd = std::min(dd, d2);
+    }
+    differ += std::bit_cast<std::uint32_t>(least) != std::bit_cast<std::uint32_t>(std::sqrt(dd) - r);
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 }  // namespace
