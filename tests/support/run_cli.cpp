@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -18,6 +22,32 @@ extern char** environ;
 
 namespace qtrace::test {
 namespace {
+// The folders temp_dir made in this process. They are removed when it ends, unless one of its tests
+// failed (then they stay for a look at the files) or QTRACE_KEEP_TEST_FILES is set.
+class TempDirs {
+ public:
+  void add(const std::filesystem::path& dir) {
+    const std::lock_guard lock(mutex_);
+    dirs_.push_back(dir);
+  }
+  ~TempDirs() {
+    if (std::getenv("QTRACE_KEEP_TEST_FILES") || ::testing::UnitTest::GetInstance()->Failed()) return;
+    for (const auto& dir : dirs_) {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir, ignored);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::filesystem::path> dirs_;
+};
+
+TempDirs& temp_dirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+
 std::string quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -80,6 +110,7 @@ std::string temp_dir(const std::string& tag) {
   auto dir = std::filesystem::temp_directory_path() / ("qtrace-test-" + tag + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  temp_dirs().add(dir);
   return dir.string();
 }
 

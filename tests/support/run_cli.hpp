@@ -19,7 +19,8 @@ CliResult run_qtrace(const std::vector<std::string>& args, const std::vector<std
 // added to this process's environment; returns its PID for kill() and waitpid().
 int spawn_qtrace(const std::vector<std::string>& args, const std::vector<std::string>& env = {});
 
-// A fresh empty folder under the system temp folder, for test outputs.
+// A fresh empty folder under the system temp folder, for test outputs. It is removed when the test
+// process ends, unless a test failed or QTRACE_KEEP_TEST_FILES is set.
 std::string temp_dir(const std::string& tag);
 
 // The bytes of a file (empty when it cannot be read).
