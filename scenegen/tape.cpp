@@ -1,6 +1,7 @@
 #include "tape.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <bit>
 #include <stdexcept>
@@ -136,7 +137,9 @@ KindParams params(const Node& n) {
   switch (n.kind) {
     case NodeKind::sphere: k.p[0] = n.r; break;
     case NodeKind::box: k.p[0] = n.half_size.x, k.p[1] = n.half_size.y, k.p[2] = n.half_size.z; break;
-    case NodeKind::cylinder: k.p[0] = n.r, k.p[1] = n.half_h; break;
+    case NodeKind::cylinder:  // as the box formula's parameters (tape_interface.h)
+      k.p[0] = n.r, k.p[1] = std::numeric_limits<double>::infinity(), k.p[2] = n.half_h;
+      break;
     case NodeKind::cone: k.p[0] = n.r1, k.p[1] = n.r2, k.p[2] = n.half_h; break;
     case NodeKind::torus: k.p[0] = n.major, k.p[1] = n.r; break;
     case NodeKind::plane: k.p[0] = n.normal.x, k.p[1] = n.normal.y, k.p[2] = n.normal.z, k.p[3] = n.d; break;  // d: into the bias

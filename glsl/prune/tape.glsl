@@ -30,20 +30,20 @@ float qt_tape_leaf(uint kind, uint axis, vec3 q, vec4 prm) {
     if (kind == QT_TAPE_KIND_SPHERE) d = sd_sphere(q, prm.x);
 #endif
 #if defined(QT_TAPE_KIND_BOX) && defined(QT_TAPE_KIND_CYLINDER)
-    // One formula for both (lavapipe would run both): a cylinder is sd_box_excess of its section's
-    // excess with a third component of -inf (sdf/cylinder.glsl), which gives sd_cylinder's value.
+    // One formula for both (lavapipe would run both): a box has axis z (qa = q); a cylinder is
+    // sd_box_excess of (|radial| - r, |qa.y| - inf, |axial| - hh), its parameters being (r, +inf, hh):
+    // the -inf adds 0 to the length and never wins the max, which gives sd_cylinder's value.
     if (kind == QT_TAPE_KIND_BOX || kind == QT_TAPE_KIND_CYLINDER) {
-        bool cylinder = kind == QT_TAPE_KIND_CYLINDER;
-        vec3 u = cylinder ? vec3(length(qa.xy), abs(qa.z), 0.0) : abs(q);
-        vec3 b = cylinder ? vec3(prm.xy, uintBitsToFloat(0x7f800000u)) : prm.xyz;
-        d = sd_box_excess(u - b);
+        vec3 u = abs(qa);
+        if (kind == QT_TAPE_KIND_CYLINDER) u.x = length(qa.xy);
+        d = sd_box_excess(u - prm.xyz);
     }
 #else
 #ifdef QT_TAPE_KIND_BOX
     if (kind == QT_TAPE_KIND_BOX) d = sd_box(q, prm.xyz);
 #endif
 #ifdef QT_TAPE_KIND_CYLINDER
-    if (kind == QT_TAPE_KIND_CYLINDER) d = sd_cylinder(qa.xy, qa.z, prm.x, prm.y);
+    if (kind == QT_TAPE_KIND_CYLINDER) d = sd_cylinder(qa.xy, qa.z, prm.x, prm.z);
 #endif
 #endif
 #ifdef QT_TAPE_KIND_CONE

@@ -24,9 +24,10 @@
 //          z k of merge 0, w k of merge 1. Without it the scale is +-1, its sign in the control word.
 // Optional, at per-scene positions: rows of `linear` (3 texels), k of merges 2..5, the leaf colour.
 //
-// Leaf parameters: sphere r; box half size xyz; cylinder r, half height; cone r1, r2, half height;
-// torus R, r; plane unit normal xyz (its offset d is part of the bias). Cylinders, cones and tori
-// have their axis in the control word.
+// Leaf parameters: sphere r; box half size xyz; cylinder r, +inf, half height (the box formula's
+// parameters for the excess of its section, prune/tape.glsl); cone r1, r2, half height; torus R, r;
+// plane unit normal xyz (its offset d is part of the bias). Cylinders, cones and tori have their axis
+// in the control word; boxes have axis z, which leaves q as it is.
 
 // Control word.
 #define QT_TAPE_KIND_MASK 7u      // bits 0-2: leaf kind code (per scene), 0 = no leaf

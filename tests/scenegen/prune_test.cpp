@@ -247,7 +247,7 @@ float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3
       switch (L.kinds[kind - 1]) {
         case scene::NodeKind::sphere: d = scene::cpu::sd_sphere(qd, prm[0]); break;
         case scene::NodeKind::box: d = scene::cpu::sd_box(qd, {prm[0], prm[1], prm[2]}); break;
-        case scene::NodeKind::cylinder: d = scene::cpu::sd_cylinder(radial, qd[axis], prm[0], prm[1]); break;
+        case scene::NodeKind::cylinder: d = scene::cpu::sd_cylinder(radial, qd[axis], prm[0], prm[2]); break;
         case scene::NodeKind::cone: d = scene::cpu::sd_cone(radial, qd[axis], prm[0], prm[1], prm[2]); break;
         case scene::NodeKind::torus: d = scene::cpu::sd_torus(radial, qd[axis], prm[0], prm[1]); break;
         case scene::NodeKind::plane: d = scene::cpu::sd_plane(qd, {prm[0], prm[1], prm[2]}, 0.0); break;
