@@ -51,6 +51,11 @@ layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D lea
 // not part of its code. Lavapipe runs the code of a branch that no lane takes (masked), so a branch on
 // the push constant's flags alone left 7 SDF evaluations per pixel in every timed frame.
 layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
+// False in the pipeline that writes the pixels whose rays cannot meet the scene's box (the renderer
+// finds them on the CPU): it holds no tracer. Lavapipe runs every loop's body at least once, even
+// with no lane in it, so in the tracing pipeline each SIMD group of such pixels would still pay one
+// trip of the tracer's loop, an SDF evaluation (docs/tracers.md, "Pixels whose rays miss the box").
+layout(constant_id = QT_SPEC_TRACE) const bool qt_spec_trace = true;
 
 // Normals: central differences with h = max(QT_NORMAL_H_CONE * t * pixel_radius,
 // QT_NORMAL_H_FLOOR_REL * scene_size): about the pixel footprint at the hit, so that float32 noise
@@ -128,7 +133,7 @@ void main() {
     uvec2 local = uvec2(block % blocks_x, block / blocks_x) * uvec2(QT_RENDER_BLOCK_X, QT_RENDER_BLOCK_Y) +
                   uvec2(lane % QT_RENDER_BLOCK_X, lane / QT_RENDER_BLOCK_X);
     uvec2 pixel = params.image.zw + gl_WorkGroupID.xy * uvec2(QT_RENDER_GROUP_X, QT_RENDER_GROUP_Y) + local;
-    if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
+    if (pixel.x >= (params.control.w & 0xffffu) || pixel.y >= (params.control.w >> 16u)) return;
     ivec2 texel = ivec2(pixel);
 
     // Camera ray (docs/tracers.md, "Camera"; y = 0 is the top row).
@@ -150,7 +155,7 @@ void main() {
     float t_enter, t_exit;
     bool in_box = clip_to_box(ray.o, ray.d, params.bounds_lo.xyz, params.bounds_hi.xyz, t_enter, t_exit);
     bool from_eye = params.control.z == QT_START_CAMERA;
-    if (in_box || from_eye) {
+    if (qt_spec_trace && (in_box || from_eye)) {
         TraceParams tp;
         tp.t_min = from_eye ? 0.0 : max(t_enter, 0.0);
         tp.t_max = in_box ? min(t_exit, params.bounds_hi.w) : params.bounds_hi.w;

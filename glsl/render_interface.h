@@ -27,8 +27,8 @@
 #define QT_BINDING_LEAVES 5
 
 // Work-group size of the render pass.
-#define QT_RENDER_GROUP_X 8
-#define QT_RENDER_GROUP_Y 8
+#define QT_RENDER_GROUP_X 32
+#define QT_RENDER_GROUP_Y 32
 // The pixel block of QT_RENDER_BLOCK_X x QT_RENDER_BLOCK_Y invocations that are consecutive in the
 // work group (render.comp): 4 x 2, the 8 lanes of one SIMD group on lavapipe (docs/tracers.md,
 // "What a frame costs on lavapipe"). The work group holds 2 x 4 such blocks.
@@ -43,8 +43,10 @@ struct RenderParams {
     vec4 forward;  // xyz: f = normalize(target - eye); w: unused
     vec4 bounds_lo;  // xyz: scene AABB minimum (already padded); w: scene size (AABB diagonal)
     vec4 bounds_hi;  // xyz: scene AABB maximum (already padded); w: far limit t_max along any ray
-    uvec4 image;   // x: width, y: height, z: tile origin x, w: tile origin y
-    uvec4 control; // x: max iterations; y: flags (QT_FLAG_*); z: where rays start (QT_START_*); w: unused
+    uvec4 image;   // x: width, y: height, z: dispatch origin x, w: dispatch origin y
+    uvec4 control; // x: max iterations; y: flags (QT_FLAG_*); z: where rays start (QT_START_*);
+                   // w: the dispatch's end, x in bits 0-15, y in bits 16-31 (pixels from the origin to
+                   // the end, exclusive, are written; the end is at most the image size, 16384)
     // (8 x 16 bytes = 128, the guaranteed minimum of maxPushConstantsSize)
 };
 
@@ -104,5 +106,9 @@ struct FieldRayChunk {
 // no code for them (docs/getting-started.md, "How the frames are timed").
 #define QT_SPEC_OUTPUTS 2          // bool, default true: normals, shading and the leaves count; false:
                                    // trace and write the AOV image only
+// Whether the pass traces at all (docs/tracers.md, "Pixels whose rays miss the box"): false writes
+// every pixel as a miss, with a pipeline that holds no tracer, for pixels whose rays cannot meet the
+// scene's box.
+#define QT_SPEC_TRACE 3            // bool, default true
 
 #endif

@@ -22,4 +22,17 @@ CameraBasis camera_basis(const scene::Camera& camera);
 // The unit ray direction of pixel (x, y), in double precision (the formula above).
 glm::dvec3 pixel_ray(const CameraBasis& basis, int x, int y, int width, int height);
 
+// Pixels x0 <= x < x1, y0 <= y < y1 of a width x height image.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+
+// The pixels whose rays can meet the box [lo, hi]: the bounding rectangle of its corners' images,
+// widened by `margin` pixels and clipped to the image (empty when the box is off screen). The rays
+// that meet a box are those through its projection, the convex hull of its corners' images, when
+// every corner lies in front of the eye; otherwise the whole image.
+PixelRect box_pixels(const CameraBasis& basis, const glm::dvec3& lo, const glm::dvec3& hi, int width, int height,
+                     double margin);
+
 }  // namespace qtrace::render

@@ -50,8 +50,9 @@ engine::CompileRequest render_pass_source(const SceneShader& scene, Method metho
   return request;
 }
 
-// The pipeline variants of the render pass (QT_SPEC_OUTPUTS).
-constexpr std::size_t kWithOutputs = 0, kTraceOnly = 1;
+// The pipeline variants of the render pass (QT_SPEC_OUTPUTS, QT_SPEC_TRACE): the tracing ones, and
+// for the pixels whose rays cannot meet the box, the same without a tracer (kMiss added).
+constexpr std::size_t kWithOutputs = 0, kTraceOnly = 1, kMiss = 2;
 
 struct Renderer::Impl {
   const engine::Context& ctx;
@@ -105,8 +106,13 @@ struct Renderer::Impl {
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
                            spec_float(QT_SPEC_ENHANCED_OMEGA, settings.enhanced_omega)};
-    // Variant 0 writes every output; variant 1 (kTraceOnly) is the timed frames' trace-only pass.
-    pipeline = std::make_unique<ComputePipeline>(ctx, spirv, desc, PipelineVariants{{spec_uint(QT_SPEC_OUTPUTS, 0)}});
+    // Variant 0 writes every output; variant 1 (kTraceOnly) is the timed frames' trace-only pass;
+    // variants 2 and 3 are both without the tracer.
+    pipeline = std::make_unique<ComputePipeline>(
+        ctx, spirv, desc,
+        PipelineVariants{{spec_uint(QT_SPEC_OUTPUTS, 0)},
+                         {spec_uint(QT_SPEC_TRACE, 0)},
+                         {spec_uint(QT_SPEC_OUTPUTS, 0), spec_uint(QT_SPEC_TRACE, 0)}});
     timing.pipeline_ms = pipeline->creation_ms();
 
     color = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR8G8B8A8Unorm});
@@ -177,20 +183,48 @@ struct Renderer::Impl {
     return total;
   }
 
+  // The pixels that are traced: with rays from the box's entry, those whose rays can meet the padded
+  // box the pass clips to (as float32, as the shader reads it), widened by 2 pixels for the shader's
+  // float32 ray directions; every pixel with rays from the camera, which march outside the box too.
+  PixelRect traced_pixels(const gpu::RenderParams& p) const {
+    const int W = int(settings.width), H = int(settings.height);
+    if (settings.from_camera || settings.trace_all_pixels) return {0, 0, W, H};
+    const glm::dvec3 lo(p.bounds_lo.x, p.bounds_lo.y, p.bounds_lo.z), hi(p.bounds_hi.x, p.bounds_hi.y, p.bounds_hi.z);
+    const glm::dvec3 grow(1e-6 * (glm::length(hi - lo) + std::max(glm::length(lo), glm::length(hi))));
+    return box_pixels(camera_basis(settings.camera), lo - grow, hi + grow, W, H, 2.0);
+  }
+
+  // Every tile, each bracketed by timestamps. In a tile, the traced pixels (traced_pixels) run the
+  // pipeline variant `variant`, and the rest of the tile its variant without a tracer, which writes
+  // them as misses (docs/tracers.md, "Pixels whose rays miss the box"). Each dispatch writes exactly
+  // its rectangle (RenderParams.control.w).
   void record_tiles(vk::CommandBuffer cb, gpu::RenderParams p, const engine::TimestampQueries* stamps,
                     std::size_t variant) const {
-    const std::uint32_t T = settings.tile;
-    const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
+    const int T = int(settings.tile), W = int(settings.width), H = int(settings.height);
+    const PixelRect traced = traced_pixels(p);
+    auto dispatch = [&](const PixelRect& r, std::size_t v) {
+      if (r.empty()) return;
+      p.image.z = std::uint32_t(r.x0);
+      p.image.w = std::uint32_t(r.y0);
+      p.control.w = std::uint32_t(r.x1) | std::uint32_t(r.y1) << 16;
+      const auto w = std::uint32_t(r.x1 - r.x0), h = std::uint32_t(r.y1 - r.y0);
+      pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X, (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y,
+                         1, std::as_bytes(std::span(&p, 1)), v);
+    };
     std::uint32_t q = 0;
-    for (std::uint32_t ty = 0; ty < tiles_y; ++ty)
-      for (std::uint32_t tx = 0; tx < tiles_x; ++tx) {
-        p.image.z = tx * T;
-        p.image.w = ty * T;
-        const std::uint32_t w = std::min(T, settings.width - tx * T), h = std::min(T, settings.height - ty * T);
+    for (int y0 = 0; y0 < H; y0 += T)
+      for (int x0 = 0; x0 < W; x0 += T) {
+        const PixelRect tile{x0, y0, std::min(W, x0 + T), std::min(H, y0 + T)};
+        PixelRect t{std::max(tile.x0, traced.x0), std::max(tile.y0, traced.y0), std::min(tile.x1, traced.x1),
+                    std::min(tile.y1, traced.y1)};
+        if (t.empty()) t = {tile.x0, tile.y0, tile.x0, tile.y0};
         if (stamps) stamps->stamp(cb, q++);
-        pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X,
-                           (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y, 1, std::as_bytes(std::span(&p, 1)),
-                           variant);
+        dispatch(t, variant);
+        // The rest of the tile: the rows above and below t, then the columns beside it.
+        dispatch({tile.x0, tile.y0, tile.x1, t.y0}, variant + kMiss);
+        dispatch({tile.x0, t.y1, tile.x1, tile.y1}, variant + kMiss);
+        dispatch({tile.x0, t.y0, t.x0, t.y1}, variant + kMiss);
+        dispatch({t.x1, t.y0, tile.x1, t.y1}, variant + kMiss);
         if (stamps) stamps->stamp(cb, q++);
       }
   }
