@@ -321,13 +321,15 @@ TEST(Prune, TapesEncodeThePrunedTrees) {
   }
 }
 
+// The tape layout of a scene whose root is `json`, on an 8-cell grid.
+scene::TapeLayout layout(const std::string& json) {
+  const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene":1,"root":)" + json + "}", "layout.json");
+  return scene::make_tape(scene::PrunedScene(sc, {8, 0.125})).layout;
+}
+
 // A union of translated spheres packs each leaf into one texel; anything else keeps the general
 // layout (a scaled, rotated or non-sphere leaf, or an operator other than one min).
 TEST(Prune, OnlyAUnionOfPlainSpheresUsesTheOneTexelLayout) {
-  auto layout = [](const std::string& json) {
-    const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene":1,"root":)" + json + "}", "layout.json");
-    return scene::make_tape(scene::PrunedScene(sc, {8, 0.125})).layout;
-  };
   const std::string a = R"({"type":"sphere","r":1})";
   const std::string b = R"({"type":"translate","v":[2.5,0,0],"children":[{"type":"sphere","r":0.5}]})";
   const scene::TapeLayout spheres = layout(R"({"type":"union","children":[)" + a + "," + b + "]}");
@@ -347,10 +349,6 @@ TEST(Prune, OnlyAUnionOfPlainSpheresUsesTheOneTexelLayout) {
 // (glsl/prune/tape.glsl, QT_TAPE_SPHERE_RADIUS): the layout says so only when every leaf has it, and
 // the shortcut gives the min of the spheres' float32 distances exactly.
 TEST(Prune, SpheresOfOneRadiusAreFoundAndTheirShortcutIsExact) {
-  auto layout = [](const std::string& json) {
-    const scene::Scene sc = scene::parse_json_scene(R"({"qtrace_scene":1,"root":)" + json + "}", "radius.json");
-    return scene::make_tape(scene::PrunedScene(sc, {8, 0.125})).layout;
-  };
   const std::string a = R"({"type":"sphere","r":0.5})";
   const std::string b = R"({"type":"translate","v":[2.5,0,0],"children":[{"type":"sphere","r":0.5}]})";
   const std::string c = R"({"type":"translate","v":[0,2,0],"children":[{"type":"sphere","r":0.25}]})";
