@@ -173,7 +173,7 @@ float qt_tape_eval_one_radius(vec3 p, int cell, bool skip) {
     uint count = skip ? 0u : entry.y;
     float dd = uintBitsToFloat(0x7f800000u);
     int base = int(entry.x);
-    for (uint i = 0u; i < count; ++i, ++base) {
+    for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
         vec3 q = p + uintBitsToFloat(texelFetch(qt_scene_tape, base).xyz);
         dd = min(dd, dot(q, q));
     }

@@ -184,6 +184,33 @@ TEST_F(PruneGpu, RendersAgreeWithAndWithoutPruningOnThePaperScenes) {
   }
 }
 
+// A union of coloured spheres of one radius takes the squared-distance shortcut of the tape
+// (QT_TAPE_SPHERE_RADIUS) with a colour texel after each sphere: the renders pruned and unpruned are
+// the same, colours, depths and counts bit for bit.
+TEST_F(PruneGpu, ColouredSpheresOfOneRadiusRenderAsUnpruned) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), c(0.0, 1.0);
+  std::string children;
+  for (int i = 0; i < 48; ++i) {
+    const glm::dvec3 v(u(rng), u(rng), u(rng)), col(c(rng), c(rng), c(rng));
+    children += std::string(i ? "," : "") + R"({"type":"translate","v":)" + test::json_vec(v) +
+                R"(,"children":[{"type":"sphere","r":0.4,"color":)" + test::json_vec(col) + "}]}";
+  }
+  const scene::Scene sc = scene::parse_json_scene(
+      R"({"qtrace_scene":1,"root":{"type":"union","children":[)" + children + "]}}", "coloured.json");
+  const render::SceneShader shader = forced_prune(sc);
+  ASSERT_TRUE(shader.prune);
+  ASSERT_TRUE(shader.prune->tape.layout.one_radius);
+  ASSERT_GE(shader.prune->tape.layout.color_texel, 0);
+  render::RenderSettings s = trace_settings(sc, 96, 72);
+  s.shade = true;
+  const auto [off, on] = render_off_and_on(shader, s);
+  ASSERT_EQ(on.eval, render::SceneEval::pruned);
+  EXPECT_EQ(off.images.aov, on.images.aov);
+  EXPECT_EQ(off.images.color, on.images.color);
+  EXPECT_EQ(off.images.normal, on.images.normal);
+}
+
 // Rays from the camera cross the space outside the pruning grid, where the pass evaluates the inlined
 // scene (QT_PRUNE_INLINE_OUTSIDE): the renders still agree with the unpruned ones as above.
 TEST_F(PruneGpu, RendersFromTheCameraAgreeWithAndWithoutPruning) {
