@@ -101,4 +101,20 @@ void compute_barrier(vk::CommandBuffer cb) {
                      {}, {});
 }
 
+void transfer_to_compute_barrier(vk::CommandBuffer cb) {
+  vk::MemoryBarrier barrier(vk::AccessFlagBits::eTransferWrite,
+                            vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+  cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, barrier, {},
+                     {});
+}
+
+void compute_to_indirect_barrier(vk::CommandBuffer cb) {
+  vk::MemoryBarrier barrier(
+      vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
+      vk::AccessFlagBits::eIndirectCommandRead | vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+  cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader,
+                     vk::PipelineStageFlagBits::eDrawIndirect | vk::PipelineStageFlagBits::eComputeShader, {}, barrier,
+                     {}, {});
+}
+
 }  // namespace qtrace::engine

@@ -95,8 +95,7 @@ void ComputePipeline::set_texel_buffer(std::uint32_t binding, const TexelBuffer&
       vk::WriteDescriptorSet(*set_, binding, 0, vk::DescriptorType::eUniformTexelBuffer, {}, {}, view), {});
 }
 
-void ComputePipeline::dispatch(vk::CommandBuffer cb, std::uint32_t gx, std::uint32_t gy, std::uint32_t gz,
-                               std::span<const std::byte> push, std::size_t variant) const {
+void ComputePipeline::bind(vk::CommandBuffer cb, std::span<const std::byte> push, std::size_t variant) const {
   if (variant >= pipelines_.size())
     throw std::invalid_argument("ComputePipeline::dispatch: no variant " + std::to_string(variant));
   if (push.size() != desc_.push_constant_size)
@@ -105,7 +104,18 @@ void ComputePipeline::dispatch(vk::CommandBuffer cb, std::uint32_t gx, std::uint
   cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipelines_[variant]);
   if (*set_) cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout_, 0, *set_, {});
   if (!push.empty()) cb.pushConstants(*layout_, vk::ShaderStageFlagBits::eCompute, 0, push.size(), push.data());
+}
+
+void ComputePipeline::dispatch(vk::CommandBuffer cb, std::uint32_t gx, std::uint32_t gy, std::uint32_t gz,
+                               std::span<const std::byte> push, std::size_t variant) const {
+  bind(cb, push, variant);
   cb.dispatch(gx, gy, gz);
+}
+
+void ComputePipeline::dispatch_indirect(vk::CommandBuffer cb, const Buffer& args, vk::DeviceSize offset,
+                                        std::span<const std::byte> push, std::size_t variant) const {
+  bind(cb, push, variant);
+  cb.dispatchIndirect(args.handle(), offset);
 }
 
 }  // namespace qtrace::engine

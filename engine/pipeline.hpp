@@ -53,6 +53,11 @@ class ComputePipeline {
   void dispatch(vk::CommandBuffer cb, std::uint32_t groups_x, std::uint32_t groups_y, std::uint32_t groups_z,
                 std::span<const std::byte> push = {}, std::size_t variant = 0) const;
 
+  // The same, with the work-group counts read by the device from `args` at `offset`
+  // (VkDispatchIndirectCommand: three uint32; the buffer needs eIndirectBuffer usage).
+  void dispatch_indirect(vk::CommandBuffer cb, const Buffer& args, vk::DeviceSize offset,
+                         std::span<const std::byte> push = {}, std::size_t variant = 0) const;
+
   // Host time of vkCreateComputePipelines, all variants (lavapipe JITs later, at the first dispatch).
   double creation_ms() const { return creation_ms_; }
 
@@ -66,6 +71,8 @@ class ComputePipeline {
   vk::raii::DescriptorPool pool_{nullptr};
   vk::raii::DescriptorSet set_{nullptr};
   double creation_ms_ = 0;
+
+  void bind(vk::CommandBuffer cb, std::span<const std::byte> push, std::size_t variant) const;
 };
 
 }  // namespace qtrace::engine

@@ -84,6 +84,18 @@ struct FieldRayChunk {
     uint ray_count;
     uint first_z;     // its grid-point layers: first_z .. first_z + (dispatched z groups) - 1
     uint ray_stride;  // 1, or the pilot's stride (FieldSettings::pilot_stride)
+    uint compacted;   // 0: every block of every grid point of the layer; 1: the blocks of the work list
+    uint pad0, pad1, pad2;
+};
+
+// The work list of a layer's ray pass after its pilot (field/build_field.comp, QT_FIELD_PASS_COMPACT):
+// the blocks of QT_FIELD_RAY_INTERLEAVE invocations that have a ray left to trace, and the indirect
+// dispatch of the ray pass over them. Item: (point within the layer) * blocks per point + block.
+struct FieldWorkHeader {
+    uint groups_x;  // work groups of the ray pass over the list: one per QT_FIELD_GROUP_SIZE / INTERLEAVE items
+    uint groups_y;  // 1
+    uint groups_z;  // 1
+    uint items;     // items in the list
 };
 
 // Descriptor bindings (set 0) and work-group size of the field build (field/build_field.comp).
@@ -91,6 +103,7 @@ struct FieldRayChunk {
 #define QT_FIELD_BINDING_K_BITS 1  // storage buffer of uint: per grid point, the running min of k (ordered bits)
 #define QT_FIELD_BINDING_PARAMS 2  // uniform buffer FieldParams
 #define QT_FIELD_BINDING_RAYS 3    // uniform texel buffer of rgba32f: the rays' directions (xyz), in the order traced
+#define QT_FIELD_BINDING_WORK 4    // storage buffer: FieldWorkHeader, then the items (uint)
 #define QT_FIELD_GROUP_SIZE 64     // invocations per work group along x, in every pass
 // The ray pass: each invocation traces QT_FIELD_RAYS_PER_INVOCATION rays of one grid point, one after
 // the other; QT_FIELD_RAY_INTERLEAVE consecutive invocations trace consecutive directions at each of

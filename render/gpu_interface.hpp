@@ -11,6 +11,7 @@ struct uvec4 { std::uint32_t x, y, z, w; };
 
 static_assert(sizeof(RenderParams) == 128, "RenderParams must match the std430 push-constant block");
 static_assert(sizeof(FieldParams) == 64, "FieldParams must match the std140 uniform block");
-static_assert(sizeof(FieldRayChunk) == 16, "FieldRayChunk must match the push-constant block");
+static_assert(sizeof(FieldRayChunk) == 32, "FieldRayChunk must match the push-constant block");
+static_assert(sizeof(FieldWorkHeader) == 16, "FieldWorkHeader must match the std430 buffer header");
 
 }  // namespace qtrace::render::gpu

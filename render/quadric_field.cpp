@@ -92,7 +92,7 @@ gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
 }
 
 struct Passes {
-  std::unique_ptr<engine::ComputePipeline> init, rays, finish;
+  std::unique_ptr<engine::ComputePipeline> init, rays, compact, finish;
 };
 
 }  // namespace
@@ -103,12 +103,13 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   stats_.eval = eval;
   using namespace engine;
   if (settings.rays < 1) throw std::invalid_argument("field: at least one ray per grid point");
-  // Compile the three passes.
+  // Compile the passes (the work list's only where rays are skipped).
   PipelineDesc desc;
   desc.bindings = {{QT_FIELD_BINDING_IMAGE, vk::DescriptorType::eStorageImage},
                    {QT_FIELD_BINDING_K_BITS, vk::DescriptorType::eStorageBuffer},
                    {QT_FIELD_BINDING_PARAMS, vk::DescriptorType::eUniformBuffer},
-                   {QT_FIELD_BINDING_RAYS, vk::DescriptorType::eUniformTexelBuffer}};
+                   {QT_FIELD_BINDING_RAYS, vk::DescriptorType::eUniformTexelBuffer},
+                   {QT_FIELD_BINDING_WORK, vk::DescriptorType::eStorageBuffer}};
   std::unique_ptr<SceneBuffers> buffers;
   if (eval != SceneEval::inline_glsl) {
     SceneBuffers::add_bindings(desc);
@@ -118,7 +119,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   auto make = [&](const char* define, const PipelineDesc& d) {
     CompileStats cs;
     CompileRequest request{"field/build_field.comp", {{define, "1"}}, {}};
-    if (settings.skip_rays && std::string_view(define) == "QT_FIELD_PASS_RAYS")
+    if (settings.skip_rays &&
+        (std::string_view(define) == "QT_FIELD_PASS_RAYS" || std::string_view(define) == "QT_FIELD_PASS_COMPACT"))
       request.defines.emplace_back("QT_FIELD_SKIP_RAYS", "1");
     add_scene_source(request, scene, eval);
     auto spirv = compile_compute(request, &cs);
@@ -131,6 +133,7 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   PipelineDesc rays_desc = desc;
   rays_desc.push_constant_size = sizeof(gpu::FieldRayChunk);
   passes.rays = make("QT_FIELD_PASS_RAYS", rays_desc);
+  if (settings.skip_rays) passes.compact = make("QT_FIELD_PASS_COMPACT", rays_desc);
   passes.finish = make("QT_FIELD_PASS_FINISH", desc);
 
   image_ = std::make_unique<Image>(ctx, ImageDesc{layout_.res.x, layout_.res.y, layout_.res.z,
@@ -140,7 +143,7 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   params_ = std::make_unique<Buffer>(ctx, sizeof(gpu::FieldParams), vk::BufferUsageFlagBits::eUniformBuffer,
                                      MemoryKind::host_visible);
 
-  // A warm-up on a 1-point grid with one ray JITs the three pipelines (lavapipe compiles at the first
+  // A warm-up on a 1-point grid with one ray JITs the pipelines (lavapipe compiles at the first
   // dispatch), so the timed build below measures the build alone.
   FieldLayout tiny = layout_;
   tiny.res = glm::uvec3(1);
@@ -171,24 +174,37 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     return TexelBuffer(ctx, std::as_bytes(std::span(v)), vk::Format::eR32G32B32A32Sfloat, sizeof(glm::vec4));
   };
   const TexelBuffer warm_rays = directions(1), ray_dirs = directions(settings.rays);
-  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const TexelBuffer& dirs, const FieldLayout& l,
-                 std::uint32_t rays, const FieldProgress* report) {
-    for (auto* p : {passes.init.get(), passes.rays.get(), passes.finish.get()}) {
+  // The largest chunk of rays (see below) and the ray pass's work list for one chunk of a layer.
+  constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
+  constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
+  const auto max_rays_of = [&](const FieldLayout& l) { return std::max<std::uint32_t>(1, 65535u * G / l.res.x / L) * block; };
+  const auto work_bytes = [&](const FieldLayout& l, std::uint32_t rays) {
+    const std::uint32_t blocks = (std::min(rays, max_rays_of(l)) + block - 1) / block;
+    return sizeof(gpu::FieldWorkHeader) + std::size_t(l.res.x) * l.res.y * blocks * 4;
+  };
+  const auto work_usage = vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndirectBuffer |
+                          vk::BufferUsageFlagBits::eTransferDst;
+  const Buffer warm_work(ctx, work_bytes(tiny, 1), work_usage, MemoryKind::device_local);
+  const Buffer work(ctx, work_bytes(layout_, settings.rays), work_usage, MemoryKind::device_local);
+  // `warm`: the compacted ray pass runs even without a pilot, so that its pipelines are JITted too.
+  auto run = [&](const Image& img, const Buffer& bits, const Buffer& ubo, const TexelBuffer& dirs, const Buffer& list,
+                 const FieldLayout& l, std::uint32_t rays, bool warm, const FieldProgress* report) {
+    for (auto* p : {passes.init.get(), passes.rays.get(), passes.compact.get(), passes.finish.get()}) {
+      if (!p) continue;
       p->set_storage_image(QT_FIELD_BINDING_IMAGE, img);
       p->set_storage_buffer(QT_FIELD_BINDING_K_BITS, bits);
       p->set_uniform_buffer(QT_FIELD_BINDING_PARAMS, ubo);
       p->set_texel_buffer(QT_FIELD_BINDING_RAYS, dirs);
+      p->set_storage_buffer(QT_FIELD_BINDING_WORK, list);
       if (buffers) buffers->bind(*p);
     }
     const auto points = std::uint32_t(l.points());
-    constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
     double ms = timed([&](vk::CommandBuffer cb) { passes.init->dispatch(cb, (points + G - 1) / G, 1, 1); });
     // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep the
     // dispatch's x count within the 65535 that every device supports. A grid point has a whole
     // number of blocks of invocations (render_interface.h), and a chunk's rays whole blocks.
-    constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
-    const auto invocations_per_point = [&](std::uint32_t n) { return (n + block - 1) / block * L; };
-    const std::uint32_t max_rays = std::max<std::uint32_t>(1, 65535u * G / l.res.x / L) * block;
+    const auto blocks_of = [&](std::uint32_t n) { return (n + block - 1) / block; };
+    const std::uint32_t max_rays = max_rays_of(l);
     const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
     const std::size_t total = std::size_t(l.res.z) * ray_chunks;
     const std::uint32_t pilot = settings.skip_rays ? settings.pilot_stride : 0;
@@ -196,24 +212,37 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     for (std::uint32_t z = 0; z < l.res.z; ++z)
       for (std::uint32_t first = 0; first < rays; first += max_rays) {
         const std::uint32_t count = std::min(max_rays, rays - first);
+        const auto push = [](const gpu::FieldRayChunk& chunk) { return std::as_bytes(std::span(&chunk, 1)); };
         const auto dispatch = [&](const gpu::FieldRayChunk& chunk) {
-          const std::uint32_t groups =
-              std::uint32_t((std::uint64_t(invocations_per_point(chunk.ray_count)) * l.res.x + G - 1) / G);
-          ms += timed([&](vk::CommandBuffer cb) {
-            passes.rays->dispatch(cb, groups, l.res.y, 1, std::as_bytes(std::span(&chunk, 1)));
-          });
+          const std::uint32_t groups = std::uint32_t((std::uint64_t(blocks_of(chunk.ray_count)) * L * l.res.x + G - 1) / G);
+          ms += timed([&](vk::CommandBuffer cb) { passes.rays->dispatch(cb, groups, l.res.y, 1, push(chunk)); });
         };
         // The pilot (FieldSettings::pilot_stride): every stride-th ray of the chunk first, so that the
-        // skips of the full pass below start from a min close to the final one.
-        if (pilot > 1 && count >= 2 * pilot) dispatch({first, (count + pilot - 1) / pilot, z, pilot});
-        dispatch({first, count, z, 1});
+        // skips of the full pass below start from a min close to the final one. The full pass then
+        // runs over the work list of the blocks that still have a ray to trace (QT_FIELD_PASS_COMPACT).
+        const bool piloted = pilot > 1 && count >= 2 * pilot;
+        if (piloted) dispatch({first, (count + pilot - 1) / pilot, z, pilot, 0, {}, {}, {}});
+        if (piloted || (warm && passes.compact)) {
+          const gpu::FieldRayChunk chunk{first, count, z, 1, 1, {}, {}, {}};
+          const gpu::FieldWorkHeader empty{0, 1, 1, 0};
+          const std::uint32_t compact_groups = (blocks_of(count) * l.res.x + G - 1) / G;
+          ms += timed([&](vk::CommandBuffer cb) {
+            cb.updateBuffer(list.handle(), 0, sizeof(empty), &empty);
+            transfer_to_compute_barrier(cb);
+            passes.compact->dispatch(cb, compact_groups, l.res.y, 1, push(chunk));
+            compute_to_indirect_barrier(cb);
+            passes.rays->dispatch_indirect(cb, list, 0, push(chunk));
+          });
+        } else {
+          dispatch({first, count, z, 1, 0, {}, {}, {}});
+        }
         if (report && *report) (*report)(++done, total);
       }
     ms += timed([&](vk::CommandBuffer cb) { passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1); });
     return ms;
   };
-  run(warm_image, warm_bits, warm_params, warm_rays, tiny, 1, nullptr);
-  stats_.gpu_ms = run(*image_, k_bits, *params_, ray_dirs, layout_, settings.rays, &progress);
+  run(warm_image, warm_bits, warm_params, warm_rays, warm_work, tiny, 1, true, nullptr);
+  stats_.gpu_ms = run(*image_, k_bits, *params_, ray_dirs, work, layout_, settings.rays, false, &progress);
 }
 
 QuadricField::~QuadricField() = default;

@@ -1,5 +1,5 @@
 #version 460
-// Builds the quadric field (paper Sec. 5) in three passes, chosen by a define:
+// Builds the quadric field (paper Sec. 5) in four passes, chosen by a define:
 //   QT_FIELD_PASS_INIT    one invocation per grid point: d = sdf(p_c), axis n = -grad sdf / |grad sdf|
 //                         (central differences), stored as (d, n); the k accumulator is reset.
 //   QT_FIELD_PASS_RAYS    invocations over (grid point, rays), rays fastest, each tracing
@@ -12,7 +12,10 @@
 //                         end: those of a point already left without a quadric, and those that the
 //                         k bounds along a ray (quadric/quadric.glsl) rule out. The host first runs
 //                         this pass on a pilot, every ray_stride-th direction (FieldRayChunk), so that
-//                         the full pass starts from a min close to the final one.
+//                         the full pass starts from a min close to the final one, and then the
+//                         full pass runs over a work list:
+//   QT_FIELD_PASS_COMPACT (with QT_FIELD_SKIP_RAYS) after the pilot, lists the blocks of invocations of
+//                         the layer that still have a ray to trace, and the indirect dispatch over them.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
 // code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
@@ -37,8 +40,12 @@ layout(set = 0, binding = QT_FIELD_BINDING_PARAMS, std140) uniform FieldUniform 
 
 #include "field/field.glsl"
 
-#ifdef QT_FIELD_PASS_RAYS
+#if defined(QT_FIELD_PASS_RAYS) || defined(QT_FIELD_PASS_COMPACT)
 layout(push_constant) uniform RayChunk { FieldRayChunk chunk; };
+layout(set = 0, binding = QT_FIELD_BINDING_WORK, std430) buffer FieldWork {
+    FieldWorkHeader work;
+    uint work_items[];
+};
 #endif
 layout(set = 0, binding = QT_FIELD_BINDING_RAYS) uniform samplerBuffer qt_field_rays;
 
@@ -56,6 +63,43 @@ const float K_INVALID = -3.0;  // no usable quadric
 const float K_VALID_MIN = -1.5;  // a min over the rays below this is K_INVALID's: no quadric
 
 uint linear_index(uvec3 i) { return (i.z * field_params.res.y + i.y) * field_params.res.x + i.x; }
+
+#if defined(QT_FIELD_PASS_RAYS) || defined(QT_FIELD_PASS_COMPACT)
+// Invocations per grid point in the chunk: a whole number of blocks of QT_FIELD_RAY_INTERLEAVE.
+const uint QT_FIELD_BLOCK_RAYS = QT_FIELD_RAY_INTERLEAVE * QT_FIELD_RAYS_PER_INVOCATION;
+uint chunk_blocks() { return (chunk.ray_count + QT_FIELD_BLOCK_RAYS - 1u) / QT_FIELD_BLOCK_RAYS; }
+
+// What the ray pass and the compaction share about ray `ray` of the chunk from grid point pc (axis n),
+// given the point's min so far `known`: c = dot(v, n) (> 0: towards the nearest surface), the floor
+// of every k the ray can add ahead, the distance it is traced to, and whether it is skipped
+// (QT_FIELD_SKIP_RAYS: it cannot lower `known`). A lower `known` never traces a ray further, so a
+// ray skipped for some min is skipped for every lower one.
+struct FieldRay {
+    vec3 v;
+    float c, k_floor, t_exit;
+    bool skipped;
+};
+FieldRay field_ray(uint ray, vec3 pc, vec3 n, float unit, float known) {
+    FieldRay r;
+    r.v = texelFetch(qt_field_rays, int(chunk.first_ray + ray * chunk.ray_stride)).xyz;
+    r.c = dot(r.v, n);
+    r.k_floor = quadric_k_floor_ahead(r.c);
+    // Exit from the grid's box (pc is inside it).
+    vec3 lo = field_params.lo.xyz, hi = lo + vec3(field_params.res.xyz) * field_params.lo.w;
+    vec3 inv = 1.0 / r.v;
+    vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
+    r.t_exit = min(min(t_far.x, t_far.y), t_far.z);
+    r.skipped = false;
+#ifdef QT_FIELD_SKIP_RAYS
+    // Ahead: every k this ray can add is above k_floor.
+    r.skipped = r.c > 0.0 && known <= r.k_floor;
+    // Behind: beyond this distance every k the ray can add is at least the min so far, so it stops
+    // there as if it left the box (+inf where no distance does: ahead, or a min of 0 or more).
+    r.t_exit = min(r.t_exit, quadric_k_reach_behind(r.c, known) * unit);
+#endif
+    return r;
+}
+#endif
 
 #if defined(QT_FIELD_PASS_INIT) || defined(QT_FIELD_PASS_FINISH)
 uvec3 point_index() {
@@ -90,12 +134,22 @@ void main() {
     // rays in SIMD groups"). Each invocation traces several rays, one after the other
     // (render_interface.h): lavapipe runs the code outside a shader's loops for every lane, even
     // one that has returned, so an invocation costs a fixed time on top of its rays.
-    const uint per_block = QT_FIELD_RAY_INTERLEAVE * QT_FIELD_RAYS_PER_INVOCATION;
-    uint per_point = (chunk.ray_count + per_block - 1u) / per_block * QT_FIELD_RAY_INTERLEAVE;
-    uint invocation = gl_GlobalInvocationID.x % per_point;
-    uvec3 i = uvec3(gl_GlobalInvocationID.x / per_point, gl_GlobalInvocationID.y,
-                    chunk.first_z + gl_GlobalInvocationID.z);
-    if (i.x >= field_params.res.x) return;
+    uint blocks = chunk_blocks();
+    uint invocation;
+    uvec3 i;
+    if (chunk.compacted != 0u) {
+        // The blocks of the work list (QT_FIELD_PASS_COMPACT), one per INTERLEAVE invocations.
+        uint n = gl_GlobalInvocationID.x / QT_FIELD_RAY_INTERLEAVE;
+        if (n >= work.items) return;
+        uint item = work_items[n], point = item / blocks;
+        invocation = item % blocks * QT_FIELD_RAY_INTERLEAVE + gl_GlobalInvocationID.x % QT_FIELD_RAY_INTERLEAVE;
+        i = uvec3(point % field_params.res.x, point / field_params.res.x, chunk.first_z);
+    } else {
+        uint per_point = blocks * QT_FIELD_RAY_INTERLEAVE;
+        invocation = gl_GlobalInvocationID.x % per_point;
+        i = uvec3(gl_GlobalInvocationID.x / per_point, gl_GlobalInvocationID.y, chunk.first_z + gl_GlobalInvocationID.z);
+        if (i.x >= field_params.res.x) return;
+    }
     vec4 texel = imageLoad(field_image, ivec3(i));
     vec3 n = texel.yzw;
     if (dot(n, n) < 0.25) return;  // no axis: already invalid
@@ -103,45 +157,34 @@ void main() {
     vec3 pc = field_point(i);
     uint slot = linear_index(i);
     float unit = field_quadric_unit(d);
-    vec3 lo = field_params.lo.xyz, hi = lo + vec3(field_params.res.xyz) * field_params.lo.w;
     float tol = field_params.build.x;
     uint max_steps = uint(field_params.build.y);
 
-    uint first = invocation / QT_FIELD_RAY_INTERLEAVE * per_block + invocation % QT_FIELD_RAY_INTERLEAVE;
+    uint first = invocation / QT_FIELD_RAY_INTERLEAVE * QT_FIELD_BLOCK_RAYS + invocation % QT_FIELD_RAY_INTERLEAVE;
     float k_min = K_NO_HIT;  // over this invocation's rays
+    float known0 = K_NO_HIT;
 #ifdef QT_FIELD_SKIP_RAYS
     // The point's min so far (the other invocations' rays, the pilot's among them), read once: an
     // atomic per ray cost lavapipe a quarter of model 8's pruned build (docs/tracers.md, "One read of
     // the point's min per invocation").
-    float known0 = unordered(atomicOr(k_bits[slot], 0u));
+    known0 = unordered(atomicOr(k_bits[slot], 0u));
 #endif
     for (uint j = 0u; j < QT_FIELD_RAYS_PER_INVOCATION; ++j) {
         uint ray = first + j * QT_FIELD_RAY_INTERLEAVE;
         if (ray >= chunk.ray_count) break;
-        vec3 v = texelFetch(qt_field_rays, int(chunk.first_ray + ray * chunk.ray_stride)).xyz;
-        float c = dot(v, n);  // > 0: towards the nearest surface
-        float k_floor = quadric_k_floor_ahead(c);  // every k this ray can add, if c > 0
-#ifdef QT_FIELD_SKIP_RAYS
         // Rays that cannot lower the point's min so far (this invocation's and, read before its first
         // ray, the others') cannot change its k, and are not traced or not to the end: the field is
         // the same, whatever order the rays run in (tested). lavapipe ends the loops for a SIMD group
         // whose lanes, rays of one point, all stop.
         float known = min(k_min, known0);
+#ifdef QT_FIELD_SKIP_RAYS
         // A point that another ray has left without a quadric keeps none whatever this ray meets.
         if (known < K_VALID_MIN) break;
-        // Ahead: every k this ray can add is above k_floor.
-        if (c > 0.0 && known <= k_floor) continue;
 #endif
-
-        // Exit from the grid's box (pc is inside it).
-        vec3 inv = 1.0 / v;
-        vec3 t_far = max((lo - pc) * inv, (hi - pc) * inv);
-        float t_exit = min(min(t_far.x, t_far.y), t_far.z);
-#ifdef QT_FIELD_SKIP_RAYS
-        // Behind: beyond this distance every k the ray can add is at least the min so far, so it
-        // stops there as if it left the box (+inf where no distance does: ahead, or a min of 0 or more).
-        t_exit = min(t_exit, quadric_k_reach_behind(c, known) * unit);
-#endif
+        FieldRay fr = field_ray(ray, pc, n, unit, known);
+        if (fr.skipped) continue;
+        vec3 v = fr.v;
+        float c = fr.c, k_floor = fr.k_floor, t_exit = fr.t_exit;
 
         // Sphere tracing with |sdf|: finds the first boundary crossing from outside and from inside.
         // Its first step starts at pc, where the SDF is the grid point's stored distance d (the INIT
@@ -184,6 +227,41 @@ void main() {
     }
     if (k_min < K_NO_HIT) atomicMin(k_bits[slot], ordered(k_min));
 
+#elif defined(QT_FIELD_PASS_COMPACT)
+    // After a layer's pilot: the work list of its full ray pass, the blocks of INTERLEAVE invocations
+    // that have a ray the pass would trace. On lavapipe a SIMD group whose lanes have all stopped still
+    // runs one trip of every loop of the pass, an SDF evaluation among them, so a group of rays that
+    // the pilot's min rules out costs that trip; the list leaves those groups out (docs/tracers.md,
+    // "The work list of the ray pass"). One invocation per block: x = point x * blocks + block,
+    // y = point y. A block is listed when one of its rays is not skipped (field_ray) for the min after
+    // the pilot and does more than its free first step: a ray from |d| >= tol whose first step ends
+    // beyond its exit leaves the min as it is. The ray pass reads a min no higher than this one, so
+    // it skips every ray skipped here, and the field is the same (tested).
+    uint blocks = chunk_blocks();
+    uint block = gl_GlobalInvocationID.x % blocks;
+    uvec3 i = uvec3(gl_GlobalInvocationID.x / blocks, gl_GlobalInvocationID.y, chunk.first_z);
+    if (i.x >= field_params.res.x) return;
+    vec4 texel = imageLoad(field_image, ivec3(i));
+    vec3 n = texel.yzw;
+    if (dot(n, n) < 0.25) return;  // no axis: the ray pass returns at once
+    float known = unordered(k_bits[linear_index(i)]);
+    if (known < K_VALID_MIN) return;  // no quadric: the ray pass stops at once
+    float d = texel.x;
+    vec3 pc = field_point(i);
+    float unit = field_quadric_unit(d);
+    bool free_first_step = field_params.build.y >= 1.0 && abs(d) >= field_params.build.x;
+    bool live = false;
+    uint end = min(chunk.ray_count, (block + 1u) * QT_FIELD_BLOCK_RAYS);
+    for (uint ray = block * QT_FIELD_BLOCK_RAYS; ray < end && !live; ++ray) {
+        FieldRay fr = field_ray(ray, pc, n, unit, known);
+        live = !fr.skipped && !(free_first_step && abs(d) > fr.t_exit);
+    }
+    if (!live) return;
+    uint at = atomicAdd(work.items, 1u);
+    work_items[at] = (i.y * field_params.res.x + i.x) * blocks + block;
+    // A new work group of the ray pass for every GROUP_SIZE / INTERLEAVE items.
+    if (at % (QT_FIELD_GROUP_SIZE / QT_FIELD_RAY_INTERLEAVE) == 0u) atomicAdd(work.groups_x, 1u);
+
 #elif defined(QT_FIELD_PASS_FINISH)
     uvec3 r = field_params.res.xyz;
     if (gl_GlobalInvocationID.x >= r.x * r.y * r.z) return;
@@ -195,6 +273,6 @@ void main() {
     k = max(k - field_params.tuning.x, -1.0);
     imageStore(field_image, ivec3(i), field_encode(texel.x, k, texel.yzw, valid));
 #else
-#error "build_field.comp: define one of QT_FIELD_PASS_INIT, QT_FIELD_PASS_RAYS, QT_FIELD_PASS_FINISH"
+#error "build_field.comp: define one of QT_FIELD_PASS_INIT, QT_FIELD_PASS_RAYS, QT_FIELD_PASS_COMPACT, QT_FIELD_PASS_FINISH"
 #endif
 }
