@@ -80,6 +80,14 @@ std::vector<glm::vec4> field_ray_directions(std::uint32_t rays) {
   return out;
 }
 
+std::uint32_t field_chunk_rays(const FieldLayout& l) {
+  constexpr std::uint64_t G = QT_FIELD_GROUP_SIZE, L = QT_FIELD_RAY_INTERLEAVE;
+  constexpr std::uint64_t block = L * QT_FIELD_RAYS_PER_INVOCATION, max_groups = 65535;
+  const std::uint64_t direct = max_groups * G / (std::uint64_t(l.res.x) * L);
+  const std::uint64_t listed = max_groups * (G / L) / (std::uint64_t(l.res.x) * l.res.y);
+  return std::uint32_t(std::max<std::uint64_t>(1, std::min(direct, listed)) * block);
+}
+
 namespace {
 
 gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
@@ -177,9 +185,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   // The largest chunk of rays (see below) and the ray pass's work list for one chunk of a layer.
   constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
   constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
-  const auto max_rays_of = [&](const FieldLayout& l) { return std::max<std::uint32_t>(1, 65535u * G / l.res.x / L) * block; };
   const auto work_bytes = [&](const FieldLayout& l, std::uint32_t rays) {
-    const std::uint32_t blocks = (std::min(rays, max_rays_of(l)) + block - 1) / block;
+    const std::uint32_t blocks = (std::min(rays, field_chunk_rays(l)) + block - 1) / block;
     return sizeof(gpu::FieldWorkHeader) + std::size_t(l.res.x) * l.res.y * blocks * 4;
   };
   const auto work_usage = vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndirectBuffer |
@@ -200,11 +207,12 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     }
     const auto points = std::uint32_t(l.points());
     double ms = timed([&](vk::CommandBuffer cb) { passes.init->dispatch(cb, (points + G - 1) / G, 1, 1); });
-    // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep the
-    // dispatch's x count within the 65535 that every device supports. A grid point has a whole
-    // number of blocks of invocations (render_interface.h), and a chunk's rays whole blocks.
+    // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep its
+    // dispatches within the work-group counts that every device supports (field_chunk_rays). A grid
+    // point has a whole number of blocks of invocations (render_interface.h), and a chunk's rays
+    // whole blocks.
     const auto blocks_of = [&](std::uint32_t n) { return (n + block - 1) / block; };
-    const std::uint32_t max_rays = max_rays_of(l);
+    const std::uint32_t max_rays = field_chunk_rays(l);
     const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
     const std::size_t total = std::size_t(l.res.z) * ray_chunks;
     const std::uint32_t pilot = settings.skip_rays ? settings.pilot_stride : 0;

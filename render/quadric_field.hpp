@@ -34,6 +34,14 @@ FieldLayout field_layout(const scene::Aabb& scene_box, std::uint32_t resolution)
 // field's rays in SIMD groups").
 std::vector<glm::vec4> field_ray_directions(std::uint32_t rays);
 
+// The most rays of one grid point that one chunk of the build's ray pass traces (a chunk is a layer
+// of grid points times a range of rays): a whole number of blocks of QT_FIELD_RAY_INTERLEAVE x
+// QT_FIELD_RAYS_PER_INVOCATION rays, few enough that the direct dispatch over the layer
+// (blocks x INTERLEAVE x res.x invocations along x) and the indirect one over its work list (at
+// most blocks x res.x x res.y items, INTERLEAVE invocations each) stay within 65535 work groups per
+// dimension, the least every device supports.
+std::uint32_t field_chunk_rays(const FieldLayout& layout);
+
 struct FieldBuildStats {
   double gpu_ms = 0;             // the three passes (sum of their submissions), timed after a warm-up on a
                                  // 1-point grid (no JIT inside)

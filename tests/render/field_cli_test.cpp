@@ -14,6 +14,7 @@
 
 #include "gpu_fixture.hpp"
 #include "render/field_inspect.hpp"
+#include "render/gpu_interface.hpp"
 #include "render/quadric_field.hpp"
 #include "render/scene_shader.hpp"
 #include "run_cli.hpp"
@@ -371,5 +372,31 @@ TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
   for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
+// The ray pass's chunks keep every dispatch within 65535 work groups per dimension: the direct one
+// over a layer (blocks x INTERLEAVE x res.x invocations along x) and the indirect one over its work
+// list (up to blocks x res.x x res.y items of INTERLEAVE invocations), for every --field-res.
+TEST(FieldRays, ChunksKeepEveryDispatchWithinTheWorkGroupLimit) {
+  constexpr std::uint64_t G = QT_FIELD_GROUP_SIZE, L = QT_FIELD_RAY_INTERLEAVE;
+  constexpr std::uint64_t block = L * QT_FIELD_RAYS_PER_INVOCATION;
+  for (const glm::dvec3 size : {glm::dvec3(1.0), glm::dvec3(12, 0.37, 12), glm::dvec3(1, 1, 0.01), glm::dvec3(0.01, 1, 1)})
+    for (std::uint32_t res : {3u, 16u, 64u, 128u, 256u}) {
+      scene::Aabb box;
+      box.lo = glm::dvec3(0.0);
+      box.hi = size;
+      const auto l = render::field_layout(box, res);
+      const std::uint64_t rays = render::field_chunk_rays(l);
+      ASSERT_GE(rays, block);
+      ASSERT_EQ(rays % block, 0u);
+      const std::uint64_t blocks = rays / block;
+      EXPECT_LE((blocks * L * l.res.x + G - 1) / G, 65535u) << "res " << res;
+      EXPECT_LE((blocks * l.res.x * l.res.y * L + G - 1) / G, 65535u) << "res " << res;
+      // No smaller than it needs to be: one block more would exceed one of the limits.
+      const std::uint64_t more = blocks + 1;
+      EXPECT_TRUE((more * L * l.res.x + G - 1) / G > 65535u || (more * l.res.x * l.res.y * L + G - 1) / G > 65535u)
+          << "res " << res;
+    }
+}
+
 }  // namespace
 }  // namespace qtrace
+
