@@ -90,7 +90,8 @@ struct FieldRayChunk {
 
 // The work list of a layer's ray pass after its pilot (field/build_field.comp, QT_FIELD_PASS_COMPACT):
 // the blocks of QT_FIELD_RAY_INTERLEAVE invocations that have a ray left to trace, and the indirect
-// dispatch of the ray pass over them. Item: (point within the layer) * blocks per point + block.
+// dispatch of the ray pass over them. Item: (point within the chunk's slab of layers, x fastest) *
+// blocks per point + block.
 struct FieldWorkHeader {
     uint groups_x;  // work groups of the ray pass over the list: one per QT_FIELD_GROUP_SIZE / INTERLEAVE items
     uint groups_y;  // 1

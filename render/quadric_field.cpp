@@ -88,6 +88,14 @@ std::uint32_t field_chunk_rays(const FieldLayout& l) {
   return std::uint32_t(std::max<std::uint64_t>(1, std::min(direct, listed)) * block);
 }
 
+std::uint32_t field_chunk_layers(const FieldLayout& l, std::uint32_t chunk_rays) {
+  constexpr std::uint64_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
+  constexpr std::uint64_t max_items = 65535 * (QT_FIELD_GROUP_SIZE / L);
+  const std::uint64_t blocks = (std::uint64_t(chunk_rays) + block - 1) / block;
+  const std::uint64_t layers = max_items / (blocks * l.res.x * l.res.y);
+  return std::uint32_t(std::clamp<std::uint64_t>(layers, 1, l.res.z));
+}
+
 namespace {
 
 gpu::FieldParams field_params(const FieldLayout& l, const FieldSettings& s) {
@@ -186,8 +194,8 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
   constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
   constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
   const auto work_bytes = [&](const FieldLayout& l, std::uint32_t rays) {
-    const std::uint32_t blocks = (std::min(rays, field_chunk_rays(l)) + block - 1) / block;
-    return sizeof(gpu::FieldWorkHeader) + std::size_t(l.res.x) * l.res.y * blocks * 4;
+    const std::uint32_t chunk_rays = std::min(rays, field_chunk_rays(l)), blocks = (chunk_rays + block - 1) / block;
+    return sizeof(gpu::FieldWorkHeader) + std::size_t(l.res.x) * l.res.y * field_chunk_layers(l, chunk_rays) * blocks * 4;
   };
   const auto work_usage = vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eIndirectBuffer |
                           vk::BufferUsageFlagBits::eTransferDst;
@@ -207,23 +215,32 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     }
     const auto points = std::uint32_t(l.points());
     double ms = timed([&](vk::CommandBuffer cb) { passes.init->dispatch(cb, (points + G - 1) / G, 1, 1); });
-    // The ray pass in chunks: one layer of grid points at a time, and no more rays than keep its
-    // dispatches within the work-group counts that every device supports (field_chunk_rays). A grid
-    // point has a whole number of blocks of invocations (render_interface.h), and a chunk's rays
-    // whole blocks.
+    // The ray pass in chunks: a slab of layers of grid points times a range of rays, within the
+    // work-group counts that every device supports (field_chunk_rays, field_chunk_layers). Every
+    // dispatch has a fixed cost, so a slab is as thick as keeps a chunk within about
+    // kChunkTargetMs, measured on the slab before (the first is one layer): a short build runs in
+    // two or three chunks, a long one still reports progress and stops on Ctrl-C between chunks of
+    // about that time. The field does not depend on the chunks (the rays' order does not matter).
+    // A grid point has a whole number of blocks of invocations (render_interface.h), and a chunk's
+    // rays whole blocks.
+    constexpr double kChunkTargetMs = 250;
     const auto blocks_of = [&](std::uint32_t n) { return (n + block - 1) / block; };
     const std::uint32_t max_rays = field_chunk_rays(l);
     const std::uint32_t ray_chunks = (rays + max_rays - 1) / max_rays;
-    const std::size_t total = std::size_t(l.res.z) * ray_chunks;
+    const std::uint32_t max_layers = field_chunk_layers(l, std::min(rays, max_rays));
+    const std::size_t total = std::size_t(l.res.z) * ray_chunks;  // progress in layers x ray chunks
     const std::uint32_t pilot = settings.skip_rays ? settings.pilot_stride : 0;
     std::size_t done = 0;
-    for (std::uint32_t z = 0; z < l.res.z; ++z)
+    std::uint32_t layers = 1;
+    for (std::uint32_t z = 0; z < l.res.z;) {
+      const std::uint32_t nz = std::min(layers, l.res.z - z);
+      const double before = ms;
       for (std::uint32_t first = 0; first < rays; first += max_rays) {
         const std::uint32_t count = std::min(max_rays, rays - first);
         const auto push = [](const gpu::FieldRayChunk& chunk) { return std::as_bytes(std::span(&chunk, 1)); };
         const auto dispatch = [&](const gpu::FieldRayChunk& chunk) {
           const std::uint32_t groups = std::uint32_t((std::uint64_t(blocks_of(chunk.ray_count)) * L * l.res.x + G - 1) / G);
-          ms += timed([&](vk::CommandBuffer cb) { passes.rays->dispatch(cb, groups, l.res.y, 1, push(chunk)); });
+          ms += timed([&](vk::CommandBuffer cb) { passes.rays->dispatch(cb, groups, l.res.y, nz, push(chunk)); });
         };
         // The pilot (FieldSettings::pilot_stride): every stride-th ray of the chunk first, so that the
         // skips of the full pass below start from a min close to the final one. The full pass then
@@ -237,15 +254,20 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
           ms += timed([&](vk::CommandBuffer cb) {
             cb.updateBuffer(list.handle(), 0, sizeof(empty), &empty);
             transfer_to_compute_barrier(cb);
-            passes.compact->dispatch(cb, compact_groups, l.res.y, 1, push(chunk));
+            passes.compact->dispatch(cb, compact_groups, l.res.y, nz, push(chunk));
             compute_to_indirect_barrier(cb);
             passes.rays->dispatch_indirect(cb, list, 0, push(chunk));
           });
         } else {
           dispatch({first, count, z, 1, 0, {}, {}, {}});
         }
-        if (report && *report) (*report)(++done, total);
+        done += nz;
+        if (report && *report) (*report)(done, total);
       }
+      z += nz;
+      const double per_layer = std::max((ms - before) / nz, 1e-3);
+      layers = std::uint32_t(std::clamp(std::floor(kChunkTargetMs / per_layer), 1.0, double(max_layers)));
+    }
     ms += timed([&](vk::CommandBuffer cb) { passes.finish->dispatch(cb, (points + G - 1) / G, 1, 1); });
     return ms;
   };

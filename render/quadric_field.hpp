@@ -41,6 +41,10 @@ std::vector<glm::vec4> field_ray_directions(std::uint32_t rays);
 // most blocks x res.x x res.y items, INTERLEAVE invocations each) stay within 65535 work groups per
 // dimension, the least every device supports.
 std::uint32_t field_chunk_rays(const FieldLayout& layout);
+// The most layers of grid points (along z) in one chunk of `chunk_rays` rays per point: all of them
+// where the work list of the slab (blocks x res.x x res.y x layers items) fits the same limit, and at
+// least one.
+std::uint32_t field_chunk_layers(const FieldLayout& layout, std::uint32_t chunk_rays);
 
 struct FieldBuildStats {
   double gpu_ms = 0;             // the three passes (sum of their submissions), timed after a warm-up on a

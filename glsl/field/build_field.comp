@@ -141,9 +141,9 @@ void main() {
         // The blocks of the work list (QT_FIELD_PASS_COMPACT), one per INTERLEAVE invocations.
         uint n = gl_GlobalInvocationID.x / QT_FIELD_RAY_INTERLEAVE;
         if (n >= work.items) return;
-        uint item = work_items[n], point = item / blocks;
+        uint item = work_items[n], point = item / blocks, layer = field_params.res.x * field_params.res.y;
         invocation = item % blocks * QT_FIELD_RAY_INTERLEAVE + gl_GlobalInvocationID.x % QT_FIELD_RAY_INTERLEAVE;
-        i = uvec3(point % field_params.res.x, point / field_params.res.x, chunk.first_z);
+        i = uvec3(point % field_params.res.x, point % layer / field_params.res.x, chunk.first_z + point / layer);
     } else {
         uint per_point = blocks * QT_FIELD_RAY_INTERLEAVE;
         invocation = gl_GlobalInvocationID.x % per_point;
@@ -232,14 +232,14 @@ void main() {
     // that have a ray the pass would trace. On lavapipe a SIMD group whose lanes have all stopped still
     // runs one trip of every loop of the pass, an SDF evaluation among them, so a group of rays that
     // the pilot's min rules out costs that trip; the list leaves those groups out (docs/tracers.md,
-    // "The work list of the ray pass"). One invocation per block: x = point x * blocks + block,
-    // y = point y. A block is listed when one of its rays is not skipped (field_ray) for the min after
+    // "The work list of the full pass"). One invocation per block: x = point x * blocks + block,
+    // y = point y, z = its layer in the chunk's slab. A block is listed when one of its rays is not skipped (field_ray) for the min after
     // the pilot and does more than its free first step: a ray from |d| >= tol whose first step ends
     // beyond its exit leaves the min as it is. The ray pass reads a min no higher than this one, so
     // it skips every ray skipped here, and the field is the same (tested).
     uint blocks = chunk_blocks();
     uint block = gl_GlobalInvocationID.x % blocks;
-    uvec3 i = uvec3(gl_GlobalInvocationID.x / blocks, gl_GlobalInvocationID.y, chunk.first_z);
+    uvec3 i = uvec3(gl_GlobalInvocationID.x / blocks, gl_GlobalInvocationID.y, chunk.first_z + gl_GlobalInvocationID.z);
     if (i.x >= field_params.res.x) return;
     vec4 texel = imageLoad(field_image, ivec3(i));
     vec3 n = texel.yzw;
@@ -258,7 +258,7 @@ void main() {
     }
     if (!live) return;
     uint at = atomicAdd(work.items, 1u);
-    work_items[at] = (i.y * field_params.res.x + i.x) * blocks + block;
+    work_items[at] = ((gl_GlobalInvocationID.z * field_params.res.y + i.y) * field_params.res.x + i.x) * blocks + block;
     // A new work group of the ray pass for every GROUP_SIZE / INTERLEAVE items.
     if (at % (QT_FIELD_GROUP_SIZE / QT_FIELD_RAY_INTERLEAVE) == 0u) atomicAdd(work.groups_x, 1u);
 

@@ -373,9 +373,10 @@ TEST(FieldCliInput, BadOptionsAreExit2WithoutOutput) {
 }
 
 // The ray pass's chunks keep every dispatch within 65535 work groups per dimension: the direct one
-// over a layer (blocks x INTERLEAVE x res.x invocations along x) and the indirect one over its work
-// list (up to blocks x res.x x res.y items of INTERLEAVE invocations), for every --field-res.
-TEST(FieldRays, ChunksKeepEveryDispatchWithinTheWorkGroupLimit) {
+// over a slab of layers (blocks x INTERLEAVE x res.x invocations along x) and the indirect one over
+// its work list (up to blocks x res.x x res.y x layers items of INTERLEAVE invocations), for every
+// --field-res; and they are as large as the limits allow.
+TEST(FieldRays, ChunksKeepEveryDispatchWithinTheWorkGroupLimits) {
   constexpr std::uint64_t G = QT_FIELD_GROUP_SIZE, L = QT_FIELD_RAY_INTERLEAVE;
   constexpr std::uint64_t block = L * QT_FIELD_RAYS_PER_INVOCATION;
   for (const glm::dvec3 size : {glm::dvec3(1.0), glm::dvec3(12, 0.37, 12), glm::dvec3(1, 1, 0.01), glm::dvec3(0.01, 1, 1)})
@@ -394,6 +395,15 @@ TEST(FieldRays, ChunksKeepEveryDispatchWithinTheWorkGroupLimit) {
       const std::uint64_t more = blocks + 1;
       EXPECT_TRUE((more * L * l.res.x + G - 1) / G > 65535u || (more * l.res.x * l.res.y * L + G - 1) / G > 65535u)
           << "res " << res;
+      // A slab of layers: its work list fits too, and one layer more would not (or it is the whole grid).
+      for (const std::uint32_t chunk : {std::uint32_t(rays), std::uint32_t(block), std::min<std::uint32_t>(4900, rays)}) {
+        const std::uint64_t b = (chunk + block - 1) / block, layers = render::field_chunk_layers(l, chunk);
+        ASSERT_GE(layers, 1u);
+        ASSERT_LE(layers, l.res.z);
+        EXPECT_LE((b * l.res.x * l.res.y * layers * L + G - 1) / G, 65535u) << "res " << res << ", " << chunk << " rays";
+        EXPECT_TRUE(layers == l.res.z || (b * l.res.x * l.res.y * (layers + 1) * L + G - 1) / G > 65535u)
+            << "res " << res << ", " << chunk << " rays";
+      }
     }
 }
 
