@@ -190,7 +190,7 @@ QuadricField::QuadricField(const engine::Context& ctx, const SceneShader& scene,
     return TexelBuffer(ctx, std::as_bytes(std::span(v)), vk::Format::eR32G32B32A32Sfloat, sizeof(glm::vec4));
   };
   const TexelBuffer warm_rays = directions(1), ray_dirs = directions(settings.rays);
-  // The largest chunk of rays (see below) and the ray pass's work list for one chunk of a layer.
+  // The ray pass's work list, large enough for its largest chunk (see below).
   constexpr std::uint32_t G = QT_FIELD_GROUP_SIZE;
   constexpr std::uint32_t L = QT_FIELD_RAY_INTERLEAVE, block = L * QT_FIELD_RAYS_PER_INVOCATION;
   const auto work_bytes = [&](const FieldLayout& l, std::uint32_t rays) {

@@ -55,9 +55,9 @@ struct FieldBuildStats {
   SceneEval eval = SceneEval::inline_glsl;  // how the build evaluated the scene
 };
 
-// Called after each chunk of the build (a layer of grid points) with the chunks done and their
-// total. It may throw to cancel the build: the field is then not constructed and nothing is left
-// on the device.
+// Called after each chunk of the build (a slab of layers of grid points times a range of rays) with
+// the work done and its total, counted in layers times ranges of rays. It may throw to cancel the
+// build: the field is then not constructed and nothing is left on the device.
 using FieldProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 class QuadricField {

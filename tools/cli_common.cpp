@@ -247,15 +247,21 @@ void require_image_files(const char* option) {
 }
 
 render::FieldProgress field_progress(Progress& progress, std::string prefix) {
-  double first_done = 0;  // progress.elapsed_s() when the first layer was done
-  return [&progress, prefix = std::move(prefix), first_done](std::size_t done, std::size_t total) mutable {
+  double first_done = 0;       // progress.elapsed_s() when the first chunk was done
+  std::size_t first_count = 0;  // the layers it held (0: not yet)
+  bool estimated = false;
+  return [&progress, prefix = std::move(prefix), first_done, first_count, estimated](std::size_t done,
+                                                                                     std::size_t total) mutable {
     check_interrupted();
     const double now = progress.elapsed_s();
-    if (done == 1) first_done = now;
-    // The expected cost, once it can be measured (the second layer; the first includes warm-up
-    // effects), on stderr whether or not it is a terminal, when it is long.
-    if (done == 2 && total > 2) {
-      const double remaining = (now - first_done) * double(total - 2);
+    // The expected cost, once it can be measured (from the second chunk on; the first, one layer,
+    // includes warm-up effects), on stderr whether or not it is a terminal, when it is long.
+    if (first_count == 0) {
+      first_done = now;
+      first_count = done;
+    } else if (!estimated && done > first_count && done < total) {
+      estimated = true;
+      const double remaining = (now - first_done) / double(done - first_count) * double(total - done);
       if (remaining > 10) {
         progress.finish();
         std::fprintf(stderr, "qtrace: %s: the quadric field build needs about %s more (%zu layers of grid points, "

@@ -15,7 +15,8 @@
 //                         the full pass starts from a min close to the final one, and then the
 //                         full pass runs over a work list:
 //   QT_FIELD_PASS_COMPACT (with QT_FIELD_SKIP_RAYS) after the pilot, lists the blocks of invocations of
-//                         the layer that still have a ray to trace, and the indirect dispatch over them.
+//                         the chunk's layers that still have a ray to trace, and the indirect dispatch
+//                         over them.
 //   QT_FIELD_PASS_FINISH  one invocation per grid point: k = min - margin, stored as (d, (2 + k) n).
 // Directions: a Fibonacci sphere of `res.w` points (uniform to within a few %), instead of the paper
 // code's latitude-longitude grid, which crowds its poles; the host lists them along a curve over the
@@ -228,15 +229,16 @@ void main() {
     if (k_min < K_NO_HIT) atomicMin(k_bits[slot], ordered(k_min));
 
 #elif defined(QT_FIELD_PASS_COMPACT)
-    // After a layer's pilot: the work list of its full ray pass, the blocks of INTERLEAVE invocations
+    // After a chunk's pilot: the work list of its full ray pass, the blocks of INTERLEAVE invocations
     // that have a ray the pass would trace. On lavapipe a SIMD group whose lanes have all stopped still
     // runs one trip of every loop of the pass, an SDF evaluation among them, so a group of rays that
     // the pilot's min rules out costs that trip; the list leaves those groups out (docs/tracers.md,
     // "The work list of the full pass"). One invocation per block: x = point x * blocks + block,
-    // y = point y, z = its layer in the chunk's slab. A block is listed when one of its rays is not skipped (field_ray) for the min after
-    // the pilot and does more than its free first step: a ray from |d| >= tol whose first step ends
-    // beyond its exit leaves the min as it is. The ray pass reads a min no higher than this one, so
-    // it skips every ray skipped here, and the field is the same (tested).
+    // y = point y, z = its layer in the chunk's slab. A block is listed when one of its rays is not
+    // skipped (field_ray) for the min after the pilot and does more than its free first step: a ray
+    // from |d| >= tol whose first step ends beyond its exit leaves the min as it is. The ray pass
+    // reads a min no higher than this one, so it skips every ray skipped here, and the field is the
+    // same (tested).
     uint blocks = chunk_blocks();
     uint block = gl_GlobalInvocationID.x % blocks;
     uvec3 i = uvec3(gl_GlobalInvocationID.x / blocks, gl_GlobalInvocationID.y, chunk.first_z + gl_GlobalInvocationID.z);
