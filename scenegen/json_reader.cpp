@@ -68,15 +68,7 @@ class Parser {
   bool at_end() const { return pos_ >= s_.size(); }
   char peek() const { return s_[pos_]; }
 
-  void advance() {
-    const char c = s_[pos_++];
-    if (c == '\n') {
-      ++line_;
-      col_ = 1;
-    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
-      ++col_;
-    }
-  }
+  void advance() { detail::advance_position(s_[pos_++], line_, col_); }
 
   std::string path() const {
     std::string p;

@@ -62,6 +62,18 @@ Aabb transform_box(const Aabb& box, const glm::dmat3& a, const glm::dvec3& t);
 // read as 0 or as a subnormal that has lost its digits), is an InputError at loc.
 double parse_decimal(std::string_view literal, const SourceLoc& loc, std::string_view path);
 
+// A reader's position after the byte c of its text, for the SourceLoc of its messages: a '\n' starts
+// the next line at column 1; every other byte but a UTF-8 continuation byte is one column, so that
+// columns count characters (SourceLoc::col). The JSON and the .csg readers both advance through it.
+inline void advance_position(char c, int& line, int& col) {
+  if (c == '\n') {
+    ++line;
+    col = 1;
+  } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+    ++col;
+  }
+}
+
 // ---- Message helpers -----------------------------------------------------------------------------
 // Text that did not come from qtrace (keys, strings, names and paths from a scene file, file names,
 // tool output) made safe to print on a terminal, so that it cannot move the cursor, set a window

@@ -91,15 +91,7 @@ class Lexer {
   std::size_t pos_ = 0;
   int line_ = 1, col_ = 1;
 
-  void advance() {
-    const char c = s_[pos_++];
-    if (c == '\n') {
-      ++line_;
-      col_ = 1;
-    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
-      ++col_;
-    }
-  }
+  void advance() { detail::advance_position(s_[pos_++], line_, col_); }
 
   void skip_space_and_comments() {
     for (;;) {
