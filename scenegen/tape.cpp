@@ -149,6 +149,16 @@ KindParams params(const Node& n) {
 }
 
 
+// A box's parameters in the frame of axis a, the swizzle prune/tape.glsl applies to q for that
+// axis (x: q.yzx, y: q.xzy, z: q): the same box, seen through that swizzle.
+KindParams in_axis_frame(KindParams k, int a) {
+  const double h[3] = {k.p[0], k.p[1], k.p[2]};
+  static constexpr int order[3][3] = {{1, 2, 0}, {0, 2, 1}, {0, 1, 2}};
+  for (int i = 0; i < 3; ++i) k.p[i] = h[order[a][i]];
+  k.axis = a;
+  return k;
+}
+
 std::string upper(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 'a' + 'A' : c);
@@ -226,6 +236,22 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
     }
   }
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
+  // The one axis of the axis-symmetric leaves, if they have one (TapeLayout::axis).
+  for (const ExprNode& n : e.nodes) {
+    if (n.op != ExprOp::leaf) continue;
+    const Node& src = s.nodes[static_cast<std::size_t>(n.source)];
+    if (src.kind != NodeKind::cylinder && src.kind != NodeKind::cone && src.kind != NodeKind::torus) continue;
+    const int a = static_cast<int>(src.axis);
+    if (L.axis == -1) L.axis = a;
+    if (L.axis != a) {
+      L.axis = -2;
+      break;
+    }
+  }
+  if (L.axis < 0) L.axis = -1;
+  const auto has = [&](NodeKind k) { return std::find(L.kinds.begin(), L.kinds.end(), k) != L.kinds.end(); };
+  // Boxes evaluated by the cylinders' formula (prune/tape.glsl) read q in their axis's frame.
+  const bool box_in_axis_frame = L.axis >= 0 && has(NodeKind::box) && has(NodeKind::cylinder);
 
   // The programs of the trees the cells use (all of them, or only the full one), one after the
   // other. For a scene that is one min over leaves (particles, lattices: most large scenes) a tree's
@@ -302,6 +328,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
         if (leaf) {
           const Node& src = s.nodes[static_cast<std::size_t>(leaf->source)];
           kp = params(src);
+          if (src.kind == NodeKind::box && box_in_axis_frame) kp = in_axis_frame(kp, L.axis);
           const auto code = std::find(L.kinds.begin(), L.kinds.end(), src.kind) - L.kinds.begin() + 1;
           ctrl |= static_cast<std::uint32_t>(code) | static_cast<std::uint32_t>(kp.axis) << QT_TAPE_AXIS_SHIFT;
           if (!L.texel2 && leaf->scale < 0) ctrl |= 1u << QT_TAPE_NEGATE_BIT;
@@ -365,6 +392,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
                      L.smooth ? 1 : 0, merge_only ? 1 : 0);
   out += fmt::format("#define QT_TAPE_FLAT_MIN {}\n#define QT_TAPE_SPHERES {}\n", L.flat_min ? 1 : 0, L.spheres ? 1 : 0);
   if (L.one_radius) out += fmt::format("#define QT_TAPE_SPHERE_RADIUS {}\n", float_literal(L.radius));
+  if (L.axis >= 0) out += fmt::format("#define QT_TAPE_AXIS {}u\n", L.axis);
   out += stack_macros(L);
   for (std::size_t i = 0; i < L.kinds.size(); ++i)
     out += fmt::format("#define QT_TAPE_KIND_{} {}u\n", upper(keyword(L.kinds[i])), i + 1);

@@ -26,6 +26,10 @@ struct TapeLayout {
   bool one_radius = false; // spheres, all with the same radius less bias (`radius`, as float32)
   float radius = 0.0f;
   std::vector<NodeKind> kinds;  // the leaf kinds that occur; kind code = index + 1
+  // The one axis (0 x, 1 y, 2 z) of every cylinder, cone and torus, or -1 (none, or several): the
+  // interpreter's swizzle to the leaf's axis is then a constant. Boxes that share the cylinders'
+  // formula are stored in that axis's frame too (axis and half sizes permuted as q is).
+  int axis = -1;
 };
 
 struct Tape {

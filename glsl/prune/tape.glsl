@@ -24,7 +24,14 @@ layout(set = 0, binding = QT_BINDING_SCENE_TAPE) uniform usamplerBuffer qt_scene
 // The distance of one leaf in its own frame (q); prm.xyz holds its parameters (tape_interface.h).
 float qt_tape_leaf(uint kind, uint axis, vec3 q, vec4 prm) {
     // Axis-symmetric leaves see their axis as z: radial = qa.xy, axial = qa.z.
-    vec3 qa = axis == 0u ? q.yzx : (axis == 1u ? q.xzy : q);
+#ifdef QT_TAPE_AXIS
+    // Every axis-symmetric leaf has this axis, and boxes that share the cylinders' formula are stored in
+    // its frame (scenegen/tape.cpp): the swizzle is a constant.
+    const uint leaf_axis = QT_TAPE_AXIS;
+#else
+    uint leaf_axis = axis;
+#endif
+    vec3 qa = leaf_axis == 0u ? q.yzx : (leaf_axis == 1u ? q.xzy : q);
     float d = 0.0;
 #ifdef QT_TAPE_KIND_SPHERE
     if (kind == QT_TAPE_KIND_SPHERE) d = sd_sphere(q, prm.x);

@@ -27,7 +27,9 @@
 // Leaf parameters: sphere r; box half size xyz; cylinder r, +inf, half height (the box formula's
 // parameters for the excess of its section, prune/tape.glsl); cone r1, r2, half height; torus R, r;
 // plane unit normal xyz (its offset d is part of the bias). Cylinders, cones and tori have their axis
-// in the control word; boxes have axis z, which leaves q as it is.
+// in the control word; boxes have axis z, which leaves q as it is, except in a scene whose cylinders,
+// cones and tori all have one axis (QT_TAPE_AXIS, a constant of the generated scene_tape.glsl): with
+// cylinders, boxes are then stored in that axis's frame (that axis, half sizes permuted as q is).
 
 // Control word.
 #define QT_TAPE_KIND_MASK 7u      // bits 0-2: leaf kind code (per scene), 0 = no leaf

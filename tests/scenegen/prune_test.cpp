@@ -239,14 +239,20 @@ float run_tape(const scene::Tape& tape, int entry, const glm::vec3& p, glm::vec3
       } else {
         q += p;
       }
-      const int axis = int((ctrl >> QT_TAPE_AXIS_SHIFT) & 3u);
+      // As prune/tape.glsl: the scene's one axis where it has one (TapeLayout::axis), else the leaf's.
+      const int axis = L.axis >= 0 ? L.axis : int((ctrl >> QT_TAPE_AXIS_SHIFT) & 3u);
       const glm::dvec3 qd(q);
       const glm::dvec2 radial = axis == 0 ? glm::dvec2(qd.y, qd.z) : axis == 1 ? glm::dvec2(qd.x, qd.z) : glm::dvec2(qd.x, qd.y);
       const double prm[3] = {f32(t[4]), f32(t[5]), f32(t[6])};
       double d = 0;
       switch (L.kinds[kind - 1]) {
         case scene::NodeKind::sphere: d = scene::cpu::sd_sphere(qd, prm[0]); break;
-        case scene::NodeKind::box: d = scene::cpu::sd_box(qd, {prm[0], prm[1], prm[2]}); break;
+        case scene::NodeKind::box: {  // with cylinders, it shares their formula and reads q in its axis's frame
+          const bool shared = std::find(L.kinds.begin(), L.kinds.end(), scene::NodeKind::cylinder) != L.kinds.end();
+          const glm::dvec3 qa = !shared ? qd : axis == 0 ? glm::dvec3(qd.y, qd.z, qd.x) : axis == 1 ? glm::dvec3(qd.x, qd.z, qd.y) : qd;
+          d = scene::cpu::sd_box(qa, {prm[0], prm[1], prm[2]});
+          break;
+        }
         case scene::NodeKind::cylinder: d = scene::cpu::sd_cylinder(radial, qd[axis], prm[0], prm[2]); break;
         case scene::NodeKind::cone: d = scene::cpu::sd_cone(radial, qd[axis], prm[0], prm[1], prm[2]); break;
         case scene::NodeKind::torus: d = scene::cpu::sd_torus(radial, qd[axis], prm[0], prm[1]); break;
@@ -343,6 +349,41 @@ TEST(Prune, OnlyAUnionOfPlainSpheresUsesTheOneTexelLayout) {
   EXPECT_FALSE(layout(R"({"type":"rotate","axis":[0,0,1],"deg":30,"children":[)" + b + "]}").spheres);
   EXPECT_FALSE(layout(R"({"type":"smooth_union","k":0.2,"children":[)" + a + "," + b + "]}").spheres);
   EXPECT_TRUE(layout(R"({"type":"union","children":[{"type":"sphere","r":1,"color":[1,0,0]},)" + b + "]}").spheres);  // colours
+}
+
+// When every cylinder, cone and torus has one axis, the layout says which (the interpreter's swizzle
+// is then a constant), and boxes that share the cylinders' formula are stored in that axis's frame:
+// the tape still gives the pruned tree's values, for each axis. Mixed axes, or none, keep the
+// per-instruction axis.
+TEST(Prune, OneAxisOfTheAxisSymmetricLeavesIsFoundAndBoxesFollowIt) {
+  const std::string box = R"({"type":"translate","v":[0.3,-0.2,0.1],"children":[{"type":"box","size":[1,2,3]}]})";
+  const auto cylinder = [](const std::string& axis) {
+    return R"({"type":"translate","v":[0.2,0.1,-0.3],"children":[{"type":"cylinder","r":0.5,"h":1.5,"axis":")" + axis +
+           R"("}]})";
+  };
+  const std::string axes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    SCOPED_TRACE(axes[a]);
+    const scene::Scene sc = scene::parse_json_scene(
+        R"({"qtrace_scene":1,"root":{"type":"difference","children":[)" + box + "," + cylinder(axes[a]) + "]}}", "axis.json");
+    const scene::PrunedScene pruned(sc, {8, 0.125});
+    const scene::Tape tape = scene::make_tape(pruned);
+    EXPECT_EQ(tape.layout.axis, a);
+    EXPECT_NE(tape.glsl.find("#define QT_TAPE_AXIS " + std::to_string(a) + "u"), std::string::npos);
+    const double tol = 2e-5 * sc.bounds.diagonal();
+    int bad = 0;
+    for (const auto& p : random_points(sc, 2'000, 3)) {
+      const int cell = pruned.grid().cell_of(p);
+      const float v = run_tape(tape, cell < 0 ? pruned.grid().cells() : cell, glm::vec3(p), nullptr);
+      bad += !(std::abs(v - pruned.sdf_and_color(glm::dvec3(glm::vec3(p)), nullptr)) <= tol);
+    }
+    EXPECT_EQ(bad, 0);
+  }
+  const std::string cone = R"({"type":"cone","r1":0.5,"r2":0.2,"h":1,"axis":"y"})";
+  const scene::TapeLayout mixed = layout(R"({"type":"union","children":[)" + cylinder("x") + "," + cone + "]}");
+  EXPECT_EQ(mixed.axis, -1);
+  EXPECT_EQ(layout(box).axis, -1);  // no axis-symmetric leaf
+  EXPECT_EQ(layout(R"({"type":"union","children":[)" + box + "," + cone + "]}").axis, 1);
 }
 
 // Spheres of one radius less bias are evaluated as one square root of the least squared distance
