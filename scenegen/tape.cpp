@@ -237,18 +237,16 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   }
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
   // The one axis of the axis-symmetric leaves, if they have one (TapeLayout::axis).
+  bool mixed_axes = false;
   for (const ExprNode& n : e.nodes) {
     if (n.op != ExprOp::leaf) continue;
     const Node& src = s.nodes[static_cast<std::size_t>(n.source)];
     if (src.kind != NodeKind::cylinder && src.kind != NodeKind::cone && src.kind != NodeKind::torus) continue;
     const int a = static_cast<int>(src.axis);
     if (L.axis == -1) L.axis = a;
-    if (L.axis != a) {
-      L.axis = -2;
-      break;
-    }
+    mixed_axes = mixed_axes || L.axis != a;
   }
-  if (L.axis < 0) L.axis = -1;
+  if (mixed_axes) L.axis = -1;
   const auto has = [&](NodeKind k) { return std::find(L.kinds.begin(), L.kinds.end(), k) != L.kinds.end(); };
   // Boxes evaluated by the cylinders' formula (prune/tape.glsl) read q in their axis's frame.
   const bool box_in_axis_frame = L.axis >= 0 && has(NodeKind::box) && has(NodeKind::cylinder);
