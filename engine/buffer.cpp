@@ -61,12 +61,20 @@ std::size_t checked_texels(const Context& ctx, std::size_t bytes, std::size_t te
 }
 }  // namespace
 
-TexelBuffer::TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes)
+TexelBuffer::TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes,
+                         TexelAccess access)
     : texels_(checked_texels(ctx, data.size(), texel_bytes)),
-      buffer_(ctx, std::max<std::size_t>(data.size(), texel_bytes), vk::BufferUsageFlagBits::eUniformTexelBuffer,
+      access_(access),
+      buffer_(ctx, std::max<std::size_t>(data.size(), texel_bytes),
+              access == TexelAccess::storage ? vk::BufferUsageFlagBits::eStorageTexelBuffer
+                                             : vk::BufferUsageFlagBits::eUniformTexelBuffer,
               MemoryKind::device_local) {
   if (!data.empty()) buffer_.upload(data);
   view_ = vk::raii::BufferView(ctx.device(), vk::BufferViewCreateInfo({}, buffer_.handle(), format, 0, VK_WHOLE_SIZE));
+}
+
+vk::DescriptorType TexelBuffer::descriptor_type() const {
+  return access_ == TexelAccess::storage ? vk::DescriptorType::eStorageTexelBuffer : vk::DescriptorType::eUniformTexelBuffer;
 }
 
 }  // namespace qtrace::engine

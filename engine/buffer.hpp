@@ -46,19 +46,31 @@ class Buffer {
   std::byte* mapped_ = nullptr;
 };
 
-// A device-local buffer that shaders read as a uniform texel buffer (samplerBuffer, usamplerBuffer)
-// of `format`, filled once from host data. Throws std::length_error when it holds more texels than
-// the device's maxTexelBufferElements.
+// How shaders read a TexelBuffer: as a uniform texel buffer (samplerBuffer, usamplerBuffer, with
+// texelFetch) or as a read-only storage texel buffer (imageBuffer, uimageBuffer, with imageLoad).
+// Mesa 22.3's lavapipe compiles a texelFetch of any format but 8-bit RGBA into a call of a separate
+// function, around which the caller saves and restores its vector registers, and an imageLoad
+// inline: data read in a shader's inner loop is faster as a storage texel buffer there
+// (docs/pruning.md, section 5).
+enum class TexelAccess { uniform, storage };
+
+// A device-local buffer that shaders read as a texel buffer of `format`, filled once from host data.
+// Throws std::length_error when it holds more texels than the device's maxTexelBufferElements.
 class TexelBuffer {
  public:
-  TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes);
+  TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk::Format format, std::size_t texel_bytes,
+              TexelAccess access = TexelAccess::uniform);
 
   vk::BufferView view() const { return *view_; }
+  TexelAccess access() const { return access_; }
+  // The descriptor type its bindings have.
+  vk::DescriptorType descriptor_type() const;
   std::size_t texels() const { return texels_; }
   vk::DeviceSize bytes() const { return buffer_.size(); }
 
  private:
   std::size_t texels_;
+  TexelAccess access_;
   Buffer buffer_;
   vk::raii::BufferView view_{nullptr};
 };

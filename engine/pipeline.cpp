@@ -91,8 +91,7 @@ void ComputePipeline::set_uniform_buffer(std::uint32_t binding, const Buffer& bu
 
 void ComputePipeline::set_texel_buffer(std::uint32_t binding, const TexelBuffer& buffer) {
   const vk::BufferView view = buffer.view();
-  ctx_->device().updateDescriptorSets(
-      vk::WriteDescriptorSet(*set_, binding, 0, vk::DescriptorType::eUniformTexelBuffer, {}, {}, view), {});
+  ctx_->device().updateDescriptorSets(vk::WriteDescriptorSet(*set_, binding, 0, buffer.descriptor_type(), {}, {}, view), {});
 }
 
 void ComputePipeline::bind(vk::CommandBuffer cb, std::span<const std::byte> push, std::size_t variant) const {

@@ -17,7 +17,8 @@ class TexelBuffer;
 
 struct Binding {
   std::uint32_t binding;
-  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eUniformBuffer, eUniformTexelBuffer, eCombinedImageSampler
+  vk::DescriptorType type;  // eStorageImage, eStorageBuffer, eUniformBuffer, eUniformTexelBuffer, eStorageTexelBuffer,
+                            // eCombinedImageSampler
 };
 
 struct SpecConstant {
@@ -47,6 +48,7 @@ class ComputePipeline {
   void set_sampled_image(std::uint32_t binding, const Image& image, vk::Sampler sampler);
   void set_storage_buffer(std::uint32_t binding, const Buffer& buffer);
   void set_uniform_buffer(std::uint32_t binding, const Buffer& buffer);
+  // As the buffer says it is read (TexelBuffer::descriptor_type).
   void set_texel_buffer(std::uint32_t binding, const TexelBuffer& buffer);
 
   // Binds the pipeline (its `variant`) and its set, pushes `push` (size must match), and dispatches.

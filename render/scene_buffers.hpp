@@ -1,7 +1,7 @@
 #pragma once
-// A scene's tape on the GPU: the cell table and the instruction tape as uniform texel buffers, bound
-// at QT_BINDING_SCENE_CELLS and QT_BINDING_SCENE_TAPE of every pass that evaluates the scene with
-// the tape interpreter (glsl/prune/tape.glsl).
+// A scene's tape on the GPU: the cell table and the instruction tape as read-only storage texel
+// buffers (engine::TexelAccess::storage), bound at QT_BINDING_SCENE_CELLS and QT_BINDING_SCENE_TAPE
+// of every pass that evaluates the scene with the tape interpreter (glsl/prune/tape.glsl).
 #include <cstddef>
 #include <memory>
 

@@ -7,7 +7,7 @@
 #include "render_interface.h"
 #include "tape_interface.h"
 
-layout(set = 0, binding = QT_BINDING_SCENE_CELLS) uniform usamplerBuffer qt_scene_cells;
+layout(set = 0, binding = QT_BINDING_SCENE_CELLS, rgba32ui) uniform readonly uimageBuffer qt_scene_cells;
 
 // The leaves of the cell trees the scene's evaluations went through (render.comp reports it).
 uint qt_leaf_evaluations = 0u;

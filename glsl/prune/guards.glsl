@@ -8,18 +8,18 @@
 
 #include "grid.glsl"
 
-layout(set = 0, binding = QT_BINDING_SCENE_TAPE) uniform usamplerBuffer qt_scene_masks;
+layout(set = 0, binding = QT_BINDING_SCENE_TAPE, rgba32ui) uniform readonly uimageBuffer qt_scene_masks;
 
 #define QT_GUARD_INF uintBitsToFloat(0x7f800000u)
 
 // The tree of p's cell (the cell table's w component); counts its leaves.
 uint qt_guard_tree(vec3 p) {
-    uvec4 entry = texelFetch(qt_scene_cells, qt_tape_entry(p));
+    uvec4 entry = imageLoad(qt_scene_cells, qt_tape_entry(p));
     qt_leaf_evaluations += entry.z;
     return entry.w;
 }
 
 // Texel w (128 bits) of a tree's mask.
-uvec4 qt_guard_texel(uint tree, int w) { return texelFetch(qt_scene_masks, int(tree) * QT_GUARD_TEXELS + w); }
+uvec4 qt_guard_texel(uint tree, int w) { return imageLoad(qt_scene_masks, int(tree) * QT_GUARD_TEXELS + w); }
 
 #endif

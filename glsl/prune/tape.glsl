@@ -19,7 +19,7 @@
 
 #include "grid.glsl"
 
-layout(set = 0, binding = QT_BINDING_SCENE_TAPE) uniform usamplerBuffer qt_scene_tape;
+layout(set = 0, binding = QT_BINDING_SCENE_TAPE, rgba32ui) uniform readonly uimageBuffer qt_scene_tape;
 
 // The distance of one leaf in its own frame (q); prm.xyz holds its parameters (tape_interface.h).
 float qt_tape_leaf(uint kind, uint axis, vec3 q, vec4 prm) {
@@ -75,7 +75,7 @@ float qt_tape_merge(uint op, float a, float b, float k) {
 }
 
 float qt_tape_texel_float(int texel, int component) {
-    return uintBitsToFloat(texelFetch(qt_scene_tape, texel)[component]);
+    return uintBitsToFloat(imageLoad(qt_scene_tape, texel)[component]);
 }
 
 // Merge step j of the current instruction: pop b (the top), pop a, push op(a, b). With want_color,
@@ -99,7 +99,7 @@ float qt_tape_texel_float(int texel, int component) {
 // With skip, the instructions are not run (the caller evaluates p another way); the leaves of the
 // entry are counted all the same.
 float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 color) {
-    uvec4 entry = texelFetch(qt_scene_cells, cell);
+    uvec4 entry = imageLoad(qt_scene_cells, cell);
     qt_leaf_evaluations += entry.z;
     uint count = skip ? 0u : entry.y;
     // The stack (generated in scene_tape.glsl for this scene's depth): qs0 on top; qe, qc the colour
@@ -113,15 +113,15 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
     for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
 #if QT_TAPE_SPHERES
         // A union of spheres: the offset and the radius less the bias, in one texel.
-        vec4 sphere = uintBitsToFloat(texelFetch(qt_scene_tape, base));
+        vec4 sphere = uintBitsToFloat(imageLoad(qt_scene_tape, base));
         float leaf = sd_sphere(p + sphere.xyz, sphere.w);
 #else
-        uvec4 t0 = texelFetch(qt_scene_tape, base);
-        uvec4 t1 = texelFetch(qt_scene_tape, base + 1);
+        uvec4 t0 = imageLoad(qt_scene_tape, base);
+        uvec4 t1 = imageLoad(qt_scene_tape, base + 1);
         uint ctrl = t0.x;
         uint kind = ctrl & QT_TAPE_KIND_MASK;
 #if QT_TAPE_TEXEL2
-        uvec4 t2 = texelFetch(qt_scene_tape, base + 2);
+        uvec4 t2 = imageLoad(qt_scene_tape, base + 2);
         float scale = uintBitsToFloat(t2.x);
         vec2 k01 = uintBitsToFloat(t2.zw);
 #else
@@ -130,9 +130,9 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
 #endif
 #if QT_TAPE_LINEAR_TEXEL >= 0
         vec3 q = uintBitsToFloat(t0.yzw) +
-                 vec3(dot(uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL).xyz), p),
-                      dot(uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL + 1).xyz), p),
-                      dot(uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL + 2).xyz), p));
+                 vec3(dot(uintBitsToFloat(imageLoad(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL).xyz), p),
+                      dot(uintBitsToFloat(imageLoad(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL + 1).xyz), p),
+                      dot(uintBitsToFloat(imageLoad(qt_scene_tape, base + QT_TAPE_LINEAR_TEXEL + 2).xyz), p));
 #else
         vec3 q = p + uintBitsToFloat(t0.yzw);
 #endif
@@ -144,7 +144,7 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
         // the first minimum's).
         if (want_color && (i == 0u || leaf < qs0)) {
 #if QT_TAPE_COLOR_TEXEL >= 0
-            qc0 = uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz);
+            qc0 = uintBitsToFloat(imageLoad(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz);
 #endif
         }
         qs0 = min(qs0, leaf);
@@ -157,7 +157,7 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
             QT_TAPE_PUSH(leaf)
 #if QT_TAPE_COLOR_TEXEL >= 0
             if (want_color) {
-                QT_TAPE_COLOR_PUSH(leaf, uintBitsToFloat(texelFetch(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz))
+                QT_TAPE_COLOR_PUSH(leaf, uintBitsToFloat(imageLoad(qt_scene_tape, base + QT_TAPE_COLOR_TEXEL).xyz))
             }
 #endif
         }
@@ -175,13 +175,13 @@ float qt_tape_eval(vec3 p, int cell, bool skip, const bool want_color, out vec3 
 // squared distance to a centre, then one square root, which is the min of the spheres' distances
 // (scenegen/tape.cpp). The distance alone; sdf_color runs qt_tape_eval.
 float qt_tape_eval_one_radius(vec3 p, int cell, bool skip) {
-    uvec4 entry = texelFetch(qt_scene_cells, cell);
+    uvec4 entry = imageLoad(qt_scene_cells, cell);
     qt_leaf_evaluations += entry.z;
     uint count = skip ? 0u : entry.y;
     float dd = uintBitsToFloat(0x7f800000u);
     int base = int(entry.x);
     for (uint i = 0u; i < count; ++i, base += QT_TAPE_STRIDE) {
-        vec3 q = p + uintBitsToFloat(texelFetch(qt_scene_tape, base).xyz);
+        vec3 q = p + uintBitsToFloat(imageLoad(qt_scene_tape, base).xyz);
         dd = min(dd, dot(q, q));
     }
     return sqrt(dd) - QT_TAPE_SPHERE_RADIUS;

@@ -3,7 +3,8 @@
 #ifndef QTRACE_TAPE_INTERFACE_H
 #define QTRACE_TAPE_INTERFACE_H
 
-// Two uniform texel buffers of R32G32B32A32_UINT texels:
+// Two read-only storage texel buffers of R32G32B32A32_UINT texels (read with imageLoad; engine/buffer.hpp,
+// TexelAccess, says why not uniform texel buffers):
 //   cells: one texel per grid cell, x fastest, then one more for the full expression (used outside
 //          the grid): (first tape texel, instructions, leaves, 0);
 //   tape:  the instructions of every distinct cell tree, one after the other; each instruction is
