@@ -73,8 +73,8 @@ TexelBuffer::TexelBuffer(const Context& ctx, std::span<const std::byte> data, vk
   view_ = vk::raii::BufferView(ctx.device(), vk::BufferViewCreateInfo({}, buffer_.handle(), format, 0, VK_WHOLE_SIZE));
 }
 
-vk::DescriptorType TexelBuffer::descriptor_type() const {
-  return access_ == TexelAccess::storage ? vk::DescriptorType::eStorageTexelBuffer : vk::DescriptorType::eUniformTexelBuffer;
+vk::DescriptorType descriptor_type(TexelAccess access) {
+  return access == TexelAccess::storage ? vk::DescriptorType::eStorageTexelBuffer : vk::DescriptorType::eUniformTexelBuffer;
 }
 
 }  // namespace qtrace::engine

@@ -54,6 +54,9 @@ class Buffer {
 // (docs/pruning.md, section 5).
 enum class TexelAccess { uniform, storage };
 
+// The descriptor type of a binding that reads a texel buffer that way.
+vk::DescriptorType descriptor_type(TexelAccess access);
+
 // A device-local buffer that shaders read as a texel buffer of `format`, filled once from host data.
 // Throws std::length_error when it holds more texels than the device's maxTexelBufferElements.
 class TexelBuffer {
@@ -62,9 +65,8 @@ class TexelBuffer {
               TexelAccess access = TexelAccess::uniform);
 
   vk::BufferView view() const { return *view_; }
-  TexelAccess access() const { return access_; }
   // The descriptor type its bindings have.
-  vk::DescriptorType descriptor_type() const;
+  vk::DescriptorType descriptor_type() const { return engine::descriptor_type(access_); }
   std::size_t texels() const { return texels_; }
   vk::DeviceSize bytes() const { return buffer_.size(); }
 
