@@ -204,12 +204,19 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
   Tape tape;
   TapeLayout& L = tape.layout;
 
-  // What the whole expression needs (every tree is part of it).
-  bool affine = false, scaled = false, negated = false;
+  // What the whole expression needs (every tree is part of it), and the one axis of its
+  // axis-symmetric leaves, if they have one (TapeLayout::axis).
+  bool affine = false, scaled = false, negated = false, mixed_axes = false;
   for (const ExprNode& n : e.nodes) {
     if (n.op == ExprOp::leaf) {
-      const NodeKind k = s.nodes[static_cast<std::size_t>(n.source)].kind;
+      const Node& src = s.nodes[static_cast<std::size_t>(n.source)];
+      const NodeKind k = src.kind;
       if (std::find(L.kinds.begin(), L.kinds.end(), k) == L.kinds.end()) L.kinds.push_back(k);
+      if (k == NodeKind::cylinder || k == NodeKind::cone || k == NodeKind::torus) {
+        const int a = static_cast<int>(src.axis);
+        if (L.axis == -1) L.axis = a;
+        mixed_axes = mixed_axes || L.axis != a;
+      }
       affine = affine || !n.translation;
       scaled = scaled || std::abs(n.scale) != 1.0;
       negated = negated || n.scale < 0.0;
@@ -218,6 +225,7 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
     }
   }
   std::sort(L.kinds.begin(), L.kinds.end());
+  if (mixed_axes) L.axis = -1;
   L.flat_min = e.nodes.front().op == ExprOp::leaf ||
                (e.nodes.front().op == ExprOp::min && e.nodes.size() == e.nodes.front().children.size() + 1);
   // A union of spheres (particles, lattices, molecules: a common large scene) needs no control word,
@@ -236,17 +244,6 @@ Tape make_tape(const PrunedScene& ps, bool unpruned) {
     }
   }
   if (L.kinds.size() > QT_TAPE_KIND_MASK) throw std::logic_error("tape: more leaf kinds than the control word holds");
-  // The one axis of the axis-symmetric leaves, if they have one (TapeLayout::axis).
-  bool mixed_axes = false;
-  for (const ExprNode& n : e.nodes) {
-    if (n.op != ExprOp::leaf) continue;
-    const Node& src = s.nodes[static_cast<std::size_t>(n.source)];
-    if (src.kind != NodeKind::cylinder && src.kind != NodeKind::cone && src.kind != NodeKind::torus) continue;
-    const int a = static_cast<int>(src.axis);
-    if (L.axis == -1) L.axis = a;
-    mixed_axes = mixed_axes || L.axis != a;
-  }
-  if (mixed_axes) L.axis = -1;
   const auto has = [&](NodeKind k) { return std::find(L.kinds.begin(), L.kinds.end(), k) != L.kinds.end(); };
   // Boxes evaluated by the cylinders' formula (prune/tape.glsl) read q in their axis's frame.
   const bool box_in_axis_frame = L.axis >= 0 && has(NodeKind::box) && has(NodeKind::cylinder);
