@@ -49,8 +49,8 @@ std::string normalize(const std::string& path) {
 // Resolves includes from the caller's virtual files, then from the embedded glsl/ library.
 class LibraryIncluder : public glslang::TShader::Includer {
  public:
-  explicit LibraryIncluder(const std::map<std::string, std::string>& virtual_files)
-      : virtual_files_(virtual_files) {}
+  LibraryIncluder(const std::map<std::string, std::string>& virtual_files, std::string library_dir)
+      : virtual_files_(virtual_files), library_dir_(std::move(library_dir)) {}
 
   const std::string* find(const std::string& name) const {
     if (auto it = virtual_files_.find(name); it != virtual_files_.end()) return &it->second;
@@ -81,10 +81,12 @@ class LibraryIncluder : public glslang::TShader::Includer {
   void releaseInclude(IncludeResult* result) override { delete result; }
 
  private:
-  // QTRACE_GLSL_DIR: a folder laid out like glsl/ whose files replace the embedded ones, so that a
-  // shader can be changed and measured without rebuilding the binary (a developer's tool).
+  // The request's library_dir, else QTRACE_GLSL_DIR: a folder laid out like glsl/ whose files replace
+  // the embedded ones, so that a shader can be changed and measured without rebuilding the binary (a
+  // developer's tool).
   const std::string* from_override_dir(const std::string& name) const {
-    static const char* dir = std::getenv("QTRACE_GLSL_DIR");
+    static const char* env = std::getenv("QTRACE_GLSL_DIR");
+    const char* dir = library_dir_.empty() ? env : library_dir_.c_str();
     if (!dir || !*dir) return nullptr;
     std::ifstream in(std::string(dir) + "/" + name, std::ios::binary);
     if (!in) return nullptr;
@@ -98,6 +100,7 @@ class LibraryIncluder : public glslang::TShader::Includer {
     return new IncludeResult(name, text.c_str(), text.size(), nullptr);
   }
   const std::map<std::string, std::string>& virtual_files_;
+  const std::string library_dir_;
   mutable std::map<std::string, std::string> library_copies_;
   std::vector<std::string> errors_;
 };
@@ -107,6 +110,7 @@ std::string cache_key(const CompileRequest& r) {
   key += '\0';
   for (const auto& [name, value] : r.defines) key += name + '=' + value + '\0';
   for (const auto& [name, text] : r.virtual_files) key += name + '\0' + text + '\0';
+  key += r.library_dir;
   return key;
 }
 
@@ -139,7 +143,7 @@ std::vector<std::uint32_t> compile_compute(const CompileRequest& request, Compil
   ensure_glslang_initialized();
   const auto start = std::chrono::steady_clock::now();
 
-  LibraryIncluder includer(request.virtual_files);
+  LibraryIncluder includer(request.virtual_files, request.library_dir);
   const std::string* entry = includer.find(request.entry_file);
   if (!entry) throw ShaderCompileError("shader not found: " + request.entry_file);
 

@@ -19,6 +19,10 @@ struct CompileRequest {
   std::string entry_file;                                    // e.g. "render.comp" (a library or virtual file)
   std::vector<std::pair<std::string, std::string>> defines;  // #define NAME VALUE, in order
   std::map<std::string, std::string> virtual_files;          // e.g. {"scene.glsl", generated source}
+  // A folder laid out like glsl/ whose files replace the embedded ones for this request, as
+  // QTRACE_GLSL_DIR does for the whole process (a developer's tool, `qtrace bench --glsl-variant`);
+  // empty: QTRACE_GLSL_DIR's, if it is set. Virtual files still come first.
+  std::string library_dir;
 };
 
 struct CompileStats {

@@ -88,6 +88,7 @@ struct Renderer::Impl {
     CompileRequest request = render_pass_source(scene, settings.method, float64, field != nullptr, eval,
                                                 inline_outside_grid(scene, eval, settings.from_camera));
     request.defines.insert(request.defines.end(), settings.test_defines.begin(), settings.test_defines.end());
+    request.library_dir = settings.glsl_dir;
     auto spirv = compile_compute(request, &stats);
     timing.glslang_ms = stats.milliseconds;
     timing.glslang_cached = stats.cache_hit;

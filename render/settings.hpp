@@ -65,6 +65,9 @@ struct RenderSettings {
   // Extra #defines for the render pass, for tests and experiments only (e.g. QT_TEST_TOLERANCE_SCALE,
   // glsl/tracers/common.glsl). Empty for every front end.
   std::vector<std::pair<std::string, std::string>> test_defines;
+  // A folder laid out like glsl/ whose files replace the built-in shader library in the render pass
+  // (engine::CompileRequest::library_dir; `qtrace bench --glsl-variant`). Empty for every other use.
+  std::string glsl_dir;
 };
 
 // The widest pixel cone a render accepts: tan(fov_y / 2) / height, the slope of the cone tolerance

@@ -38,6 +38,7 @@ struct BenchOptions {
   bool quiet = false;
   render::FieldSettings field;
   PruneCli prune;
+  std::string glsl_variant;  // --glsl-variant: every row once more with this shader library folder
   EngineOptions engine;
 };
 
@@ -68,10 +69,12 @@ struct Row {
   render::RayCounts counts;
   render::Accuracy accuracy;
   double rel_error_vs_sphere = -1;  // sum of depth errors / sphere tracing's at the same limit and modes
+  bool variant = false;             // rendered with --glsl-variant's shader files
 };
 
 bool same_run(const Row& a, const Row& b) {
-  return a.scene == b.scene && a.prune == b.prune && a.from_camera == b.from_camera && a.iterations == b.iterations;
+  return a.scene == b.scene && a.prune == b.prune && a.from_camera == b.from_camera && a.iterations == b.iterations &&
+         a.variant == b.variant;
 }
 
 // tools/plot-report.py next to the sources of this build, or installed beside the binary.
@@ -97,6 +100,13 @@ int run_bench(const BenchOptions& o) {
   render::validate(o.field);
   for (const auto* path : {&o.csv, &o.json, &o.markdown})
     if (!path->empty()) io::check_output_path(*path);
+  if (!o.glsl_variant.empty()) {
+    std::error_code ec;
+    if (!fs::is_directory(o.glsl_variant, ec))
+      throw UsageError("--glsl-variant: " + o.glsl_variant + " is not a folder (a copy of glsl/ with the files to try)");
+  }
+  // Without --glsl-variant one set of rows; with it, every row also with the variant's shader files.
+  const std::vector<bool> variants = o.glsl_variant.empty() ? std::vector<bool>{false} : std::vector<bool>{false, true};
   if (!o.report.empty()) {
     std::error_code ec;
     fs::create_directories(o.report, ec);
@@ -108,7 +118,8 @@ int run_bench(const BenchOptions& o) {
 
   auto ctx = make_context(o.engine);
   Progress progress(!o.quiet);
-  const std::size_t total = scenes.size() * prune_modes.size() * start_modes.size() * limits.size() * methods.size();
+  const std::size_t total =
+      scenes.size() * prune_modes.size() * start_modes.size() * limits.size() * methods.size() * variants.size();
   std::vector<Row> rows;
   std::vector<std::shared_ptr<const render::SceneShader>> shaders;  // per scene, for the rows' prune data
   for (std::size_t si = 0; si < scenes.size(); ++si) {
@@ -148,22 +159,30 @@ int run_bench(const BenchOptions& o) {
           std::unique_ptr<render::Renderer> renderer;
         };
         std::vector<Pending> group;
+        // The variant's rows (--glsl-variant) share the ground truth and the quadric field (built
+        // with the built-in shaders) and are timed together with the others, frame by frame.
         for (bool prune : prune_modes) {
-          s.prune = prune;
-          for (auto m : methods) {
-            s.method = m;
-            check_interrupted();
-            const std::string where = fmt::format("{} | prune {} | start {} | {} | {} it", name, prune ? "on" : "off",
-                                                  from_camera ? "camera" : "box", render::method_name(m), limit);
-            progress.update(fmt::format("{} | warm-up | {}/{} rows | {}", where, rows.size() + group.size(), total,
-                                        Progress::format_seconds(progress.elapsed_s())));
-            auto& field = fields[prune ? 1 : 0];
-            if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s, field_progress(progress, where));
-            auto renderer = std::make_unique<render::Renderer>(*ctx, *shader, s, render::uses_field(m) ? field : nullptr);
-            renderer->warm_up();
-            group.push_back({Row{si, prune, from_camera, m, limit, {}, {}, {}}, std::move(renderer)});
+          for (bool variant : variants) {
+            s.prune = prune;
+            s.glsl_dir = variant ? o.glsl_variant : std::string();
+            for (auto m : methods) {
+              s.method = m;
+              check_interrupted();
+              const std::string where = fmt::format("{} | prune {} | start {} | {} | {} it{}", name, prune ? "on" : "off",
+                                                    from_camera ? "camera" : "box", render::method_name(m), limit,
+                                                    variant ? " | variant" : "");
+              progress.update(fmt::format("{} | warm-up | {}/{} rows | {}", where, rows.size() + group.size(), total,
+                                          Progress::format_seconds(progress.elapsed_s())));
+              auto& field = fields[prune ? 1 : 0];
+              if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s, field_progress(progress, where));
+              auto renderer = std::make_unique<render::Renderer>(*ctx, *shader, s, render::uses_field(m) ? field : nullptr);
+              renderer->warm_up();
+              group.push_back({Row{si, prune, from_camera, m, limit, {}, {}, {}}, std::move(renderer)});
+              group.back().row.variant = variant;
+            }
           }
         }
+        s.glsl_dir.clear();
         for (int round = 0; round < std::max(o.repeat, 1); ++round) {
           check_interrupted();
           progress.update(fmt::format("{} | start {} | {} it | timed frame {}/{} of {} rows | {}", name,
@@ -214,7 +233,9 @@ int run_bench(const BenchOptions& o) {
                     "depth_error_sum_vs_sphere,field_build_ms,device,driver,prune,eval,mean_active_primitives,"
                     "prune_build_ms,start,false_hits,false_hits_in_band,false_misses,false_misses_in_band,"
                     "surface_error_px_median,surface_error_px_p99,surface_error_px_max,surface_pixels,"
-                    "unconverged_shortfall_mean_rel_size,unconverged_shortfall_max_rel_size,host_cpu\n";
+                    "unconverged_shortfall_mean_rel_size,unconverged_shortfall_max_rel_size,host_cpu";
+  // With --glsl-variant, one more column: which shader files the row was rendered with.
+  csv += o.glsl_variant.empty() ? "\n" : ",glsl\n";
   nlohmann::json js = nlohmann::json::array();
   for (const auto& r : rows) {
     double sphere_ms = 0;
@@ -230,11 +251,12 @@ int run_bench(const BenchOptions& o) {
     const char* start_name = r.from_camera ? "camera" : "box";
     const double field_ms = r.result.timing.field ? r.result.timing.field->gpu_ms : 0;
     const std::string name(render::method_name(r.method));
+    const char* glsl_name = r.variant ? "variant" : "default";
     const auto& a = r.accuracy;
     md += fmt::format(
         "| {} | {} | {} | {} | {:.3f} | {} | {:.3f} | {:.3f} | {} | {} | {:.3g} | {} | {} | {} | {:.2f} | {} | {} | {} | "
         "{:.3g} / {:.3g} |\n",
-        scene, scenes[r.scene].primitive_count, r.iterations, name, r.result.timing.median_ms,
+        scene, scenes[r.scene].primitive_count, r.iterations, r.variant ? name + " (variant)" : name, r.result.timing.median_ms,
         sphere_ms > 0 ? fmt::format("{:.2f}x", r.result.timing.median_ms / sphere_ms) : "-",
         r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations_in_bounds, r.counts.unconverged,
         a.status_differs, a.mean_depth_error / diag,
@@ -244,7 +266,7 @@ int run_bench(const BenchOptions& o) {
         a.surface_error_p99);
     csv += fmt::format(
         "{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.3f},"
-        "\"{}\",\"{}\",{},{},{:.6f},{:.3f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},\"{}\"\n",
+        "\"{}\",\"{}\",{},{},{:.6f},{:.3f},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g},\"{}\"{}\n",
         scene, scenes[r.scene].primitive_count, r.iterations, name, size.width, size.height, r.result.timing.median_ms,
         r.result.timing.min_ms, r.result.timing.max_ms, o.repeat, r.counts.mean_evaluations,
         r.counts.mean_evaluations_in_bounds, r.counts.mean_iterations, r.counts.mean_iterations_in_bounds, r.counts.hits,
@@ -252,7 +274,7 @@ int run_bench(const BenchOptions& o) {
         r.rel_error_vs_sphere, field_ms, info.name, info.driver, prune_name, render::scene_eval_name(r.result.eval),
         r.counts.mean_active_primitives, prune_ms, start_name, a.false_hits, a.false_hits_in_band, a.false_misses,
         a.false_misses_in_band, a.surface_error_median, a.surface_error_p99, a.surface_error_max, a.same_surface,
-        a.mean_shortfall / diag, a.max_shortfall / diag, host);
+        a.mean_shortfall / diag, a.max_shortfall / diag, host, o.glsl_variant.empty() ? "" : std::string(",") + glsl_name);
     nlohmann::json vs = render::accuracy_json(a, diag);
     vs["depth_error_sum_vs_sphere"] = r.rel_error_vs_sphere;
     js.push_back({{"scene", scene}, {"primitives", scenes[r.scene].primitive_count}, {"iterations", r.iterations},
@@ -268,6 +290,7 @@ int run_bench(const BenchOptions& o) {
                   {"vs_reference", vs}, {"field_build_ms", field_ms}, {"device", info.name}, {"driver", info.driver},
                   {"host_cpu", host}, {"prune", {{"requested", r.prune}, {"eval", render::scene_eval_name(r.result.eval)},
                              {"mean_active_primitives", r.counts.mean_active_primitives}, {"build_ms", prune_ms}}}});
+    if (!o.glsl_variant.empty()) js.back()["glsl"] = glsl_name;
   }
   std::fwrite(md.data(), 1, md.size(), stdout);
   if (!o.csv.empty()) io::write_text_file(o.csv, csv);
@@ -315,6 +338,11 @@ void add_bench_command(CLI::App& app, Run& run) {
   cmd->add_option("--field-rays", o->field.rays, "quadric field: rays per grid point")->capture_default_str();
   add_start_option(*cmd, o->start, true);
   add_prune_options(*cmd, o->prune, true);
+  cmd->add_option("--glsl-variant", o->glsl_variant,
+                  "developer tool: a folder laid out like glsl/ (a copy with the change to measure); every row is "
+                  "rendered once more with its files in place of the built-in ones, timed frame by frame together with "
+                  "the others (method '<name> (variant)' in the table, glsl 'variant' in the CSV and JSON); the ground "
+                  "truth and the quadric field use the built-in shaders");
   add_quiet_option(*cmd, o->quiet);
   add_engine_options(*cmd, o->engine);
   cmd->callback([o, &run] { run = [o] { return run_bench(*o); }; });

@@ -10,8 +10,9 @@ Reads DIR/results.json (the bench's rows) and writes into DIR, per scene (the sc
 and over all scenes summary.svg (GPU time relative to enhanced tracing, and the surface error, at
 one iteration limit), a PNG beside every SVG, and report.md, which embeds them.
 
-Every row is one (scene, method, iteration limit, prune, start) measurement; each combination of
-method, prune and start is one curve. The output depends only on results.json: a fixed style, no
+Every row is one (scene, method, iteration limit, prune, start, shader files) measurement; each
+combination of method, prune, start and shader files ("glsl": the built-in ones, or those of
+qtrace bench --glsl-variant) is one curve. The output depends only on results.json: a fixed style, no
 dates in the files and a fixed SVG hash salt, so that the same rows give the same bytes.
 Exit status: 0 on success, 2 when results.json is missing or malformed, 3 without matplotlib.
 """
@@ -99,6 +100,12 @@ def start_of(row):
     return start if isinstance(start, str) else None
 
 
+def glsl_of(row):
+    """The shader files of the row: "default", or "variant" (qtrace bench --glsl-variant)."""
+    glsl = row.get("glsl")
+    return glsl if isinstance(glsl, str) else "default"
+
+
 def method_indices(rows):
     """method -> its position in qtrace's method table (the rows' "method_index"); methods of rows
     without one come after, in the order of their names."""
@@ -115,34 +122,37 @@ def method_indices(rows):
 
 
 class Curves:
-    """The (method, prune, start) combinations of a file, their labels and their styles."""
+    """The (method, prune, start, glsl) combinations of a file, their labels and their styles."""
 
     def __init__(self, rows):
-        keys = {(r["method"], prune_of(r), start_of(r)) for r in rows}
+        keys = {Curves.key(r) for r in rows}
         index = method_indices(rows)
-        self.keys = sorted(keys, key=lambda k: (index[k[0]], str(k[1]), str(k[2])))
+        self.keys = sorted(keys, key=lambda k: (index[k[0]], str(k[1]), str(k[2]), k[3]))
         # Suffixes only where the file varies them: a plain bench has labels like "quadric".
         self.vary_prune = len({k[1] for k in keys}) > 1
         self.vary_start = len({k[2] for k in keys}) > 1
-        variants = sorted({(k[1], k[2]) for k in keys}, key=lambda v: (str(v[0]), str(v[1])))
+        self.vary_glsl = len({k[3] for k in keys}) > 1
+        variants = sorted({(k[1], k[2], k[3]) for k in keys}, key=lambda v: (str(v[0]), str(v[1]), v[2]))
         self.variant_index = {v: i for i, v in enumerate(variants)}
         self.colors = {m: PALETTE[i % len(PALETTE)] for m, i in index.items()}
 
     @staticmethod
     def key(row):
-        return (row["method"], prune_of(row), start_of(row))
+        return (row["method"], prune_of(row), start_of(row), glsl_of(row))
 
     def label(self, key):
-        method, prune, start = key
+        method, prune, start, glsl = key
         parts = []
         if self.vary_prune:
             parts.append(f"prune {prune if prune else '?'}")
         if self.vary_start:
             parts.append(start if start else "start ?")
+        if self.vary_glsl:
+            parts.append(glsl)
         return f"{method} ({', '.join(parts)})" if parts else method
 
     def variant(self, key):
-        return self.variant_index[(key[1], key[2])]
+        return self.variant_index[(key[1], key[2], key[3])]
 
     def style(self, key):
         v = self.variant(key)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <tuple>
@@ -384,12 +385,67 @@ TEST(BenchCli, ReportMeasuresBothStartsAndClassifiesEveryDifference) {
   }
 }
 
+// --glsl-variant: every row once more with a folder's shader files in place of the built-in ones
+// (a developer's tool for measuring a shader change frame by frame against the unchanged code). An
+// empty folder replaces nothing, so its rows equal the built-in ones in every count; a folder whose
+// sphere tracer takes half steps makes only the sphere-tracing rows spend more evaluations.
+TEST(BenchCli, GlslVariantRowsUseTheFolderShaderFiles) {
+  const auto dir = test::temp_dir("bench-variant");
+  const std::string same = dir + "/same", half = dir + "/half";
+  fs::create_directories(same);
+  fs::create_directories(half + "/tracers");
+  {
+    std::ifstream in(std::string(QTRACE_TEST_SOURCE_DIR) + "/glsl/tracers/sphere.glsl");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string step = "t += r;";
+    ASSERT_NE(text.find(step), std::string::npos);
+    text.replace(text.find(step), step.size(), "t += 0.5 * r;");
+    std::ofstream(half + "/tracers/sphere.glsl") << text;
+  }
+  for (const auto& [folder, halved] : {std::pair{same, false}, std::pair{half, true}}) {
+    SCOPED_TRACE(folder);
+    auto r = run_qtrace({"bench", kScenes + "/spheres.json", "--methods", "sphere,enhanced", "--iterations", "32",
+                         "--size", "48x36", "--repeat", "2", "--glsl-variant", folder, "--csv", dir + "/b.csv",
+                         "--json", dir + "/b.json"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "| sphere (variant) |")) << r.output;
+    std::ifstream in(dir + "/b.json");
+    const auto rows = nlohmann::json::parse(in);
+    ASSERT_EQ(rows.size(), 4u);
+    std::map<std::pair<std::string, std::string>, nlohmann::json> by;
+    for (const auto& row : rows) by[{row["method"].get<std::string>(), row["glsl"].get<std::string>()}] = row;
+    ASSERT_EQ(by.size(), 4u);
+    for (const char* m : {"sphere", "enhanced"}) {
+      SCOPED_TRACE(m);
+      const auto& a = by[{m, "default"}];
+      const auto& b = by[{m, "variant"}];
+      const bool changed = halved && std::string(m) == "sphere";
+      if (changed) {
+        EXPECT_GT(b["mean_sdf_evaluations"].get<double>(), 1.2 * a["mean_sdf_evaluations"].get<double>());
+      } else {
+        EXPECT_EQ(b["mean_sdf_evaluations"], a["mean_sdf_evaluations"]);
+        EXPECT_EQ(b["hits"], a["hits"]);
+        EXPECT_EQ(b["vs_reference"]["mean_depth_error_rel_size"], a["vs_reference"]["mean_depth_error_rel_size"]);
+      }
+    }
+    // The CSV has one more column, last: the shader files of the row.
+    std::ifstream csv(dir + "/b.csv");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(csv, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 5u);
+    EXPECT_TRUE(lines[0].ends_with(",host_cpu,glsl")) << lines[0];
+    EXPECT_TRUE(lines[1].ends_with(",default")) << lines[1];
+    EXPECT_TRUE(lines[4].ends_with(",variant")) << lines[4];
+  }
+}
+
 TEST(BenchCli, BadOptionsAreExit2) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"bench", kScenes + "/spheres.json", "--methods", "reference"},
            {"bench", kScenes + "/spheres.json", "--iterations", "0"},
            {"bench", kScenes + "/spheres.json", "--iterations", "8,x"},
-           {"bench", kScenes + "/missing.json"}}) {
+           {"bench", kScenes + "/missing.json"},
+           {"bench", kScenes + "/spheres.json", "--glsl-variant", kScenes + "/no-such-folder"}}) {
     auto r = run_qtrace(args);
     EXPECT_EQ(r.exit_code, 2) << r.output;
   }
