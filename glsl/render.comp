@@ -10,7 +10,7 @@
 //   QT_PRUNE         the scene is evaluated by the tape interpreter (prune/tape.glsl, through
 //                    scene_api.glsl), and the leaves it evaluates are counted per pixel
 // Specialization constants: QT_SPEC_RELAX_OMEGA (1.6), QT_SPEC_ENHANCED_OMEGA (0.95), QT_SPEC_OUTPUTS
-// (true; false compiles the trace-only pass of the timed frames).
+// (true; false compiles the trace-only pass of the timed frames, which writes the depth alone).
 // Inputs: RenderParams push constants and the scene, `scene_api.glsl` (float sdf(vec3),
 // vec3 sdf_color(vec3), double sdf(dvec3) under QTRACE_FLOAT64). Contract: render_interface.h.
 // Tracer conventions (tolerance, status, iteration and evaluation counts): tracers/common.glsl and
@@ -41,14 +41,15 @@ layout(push_constant, std430) uniform RenderPush {
 layout(set = 0, binding = QT_BINDING_COLOR, rgba8) uniform writeonly image2D color_image;
 layout(set = 0, binding = QT_BINDING_AOV, rgba32f) uniform writeonly image2D aov_image;
 layout(set = 0, binding = QT_BINDING_NORMAL, rgba32f) uniform writeonly image2D normal_image;
+layout(set = 0, binding = QT_BINDING_TIMED_DEPTH, r32f) uniform writeonly image2D timed_depth_image;
 #if defined(QT_PRUNE) || defined(QT_GUARDS)
 layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D leaves_image;
 #endif
 
 #define QT_INF uintBitsToFloat(0x7f800000u)  // +inf
 
-// False in the pipeline of the timed frames: the normals, the shading and the leaves count are then
-// not part of its code. Lavapipe runs the code of a branch that no lane takes (masked), so a branch on
+// False in the pipeline of the timed frames: the AOV, the normals, the shading and the leaves count
+// are then not part of its code (it writes the depth alone). Lavapipe runs the code of a branch that no lane takes (masked), so a branch on
 // the push constant's flags alone left 7 SDF evaluations per pixel in every timed frame.
 layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
 // False in the pipeline that writes the pixels whose rays cannot meet the scene's box (the renderer
@@ -167,9 +168,18 @@ void main() {
 
     bool on_surface = result.status != QT_STATUS_MISS;  // HIT or UNCONVERGED: shaded where it stopped
     float depth = on_surface ? result.t : QT_INF;
+    // The timed frames' store: the depth alone, one 32-bit word per pixel, as a depth buffer holds.
+    // Lavapipe stores an image's texel lane by lane and word by word, so the AOV's four words cost
+    // four times as much: at 640 x 480 about a millisecond of every frame, tracer or not, which is a
+    // sixth of a pruned frame of paper model 8 (docs/tracers.md, "The timed frames' store"). The
+    // counts and the status of the timed frames' trace are those of the warm-up's AOV (the same code;
+    // tested).
+    if (!qt_spec_outputs) {
+        imageStore(timed_depth_image, texel, vec4(depth, 0.0, 0.0, 0.0));
+        return;
+    }
     imageStore(aov_image, texel,
                vec4(depth, float(result.iterations), float(result.evaluations), float(result.status)));
-    if (!qt_spec_outputs) return;
 #if defined(QT_PRUNE) || defined(QT_GUARDS)
     // The leaves the tracer's evaluations went through (normals and colour below are not counted);
     // like the normals, only in the frame that writes the outputs (the trace is the same).

@@ -25,6 +25,9 @@
 // Render pass with QT_PRUNE: r32f storage image, the leaves evaluated along the ray (the sum over its
 // SDF evaluations of the leaves each one evaluated).
 #define QT_BINDING_LEAVES 5
+// r32f storage image: the depth alone (+inf on miss), written by the trace-only pass of the timed
+// frames instead of the AOV image (render.comp, "the timed frames' store").
+#define QT_BINDING_TIMED_DEPTH 6
 
 // Work-group size of the render pass.
 #define QT_RENDER_GROUP_X 32
@@ -59,7 +62,8 @@ struct RenderParams {
 // control.y flags
 #define QT_FLAG_SHADE 1u      // write the shaded colour image (implies normals)
 #define QT_FLAG_NORMALS 2u    // write the normal image
-// With neither flag the pass traces only and writes the AOV image: that is what timed frames run.
+// With neither flag the pass traces and writes the AOV image only. The timed frames run the pass's
+// trace-only variant (QT_SPEC_OUTPUTS false), which writes the depth alone (QT_BINDING_TIMED_DEPTH).
 
 // The quadric field (paper Sec. 5): a grid of cubic cells over the scene's bounding box (grown by
 // one cell on every side). Grid point i sits at the cell centre lo + (i + 0.5) * h and stores

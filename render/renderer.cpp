@@ -65,6 +65,7 @@ struct Renderer::Impl {
   std::unique_ptr<SceneBuffers> buffers;  // tape evaluations
   std::unique_ptr<engine::ComputePipeline> pipeline;
   std::unique_ptr<engine::Image> color, aov, normal, leaves;
+  std::unique_ptr<engine::Image> timed_depth;  // what the timed frames write: the depth alone (r32f)
   std::unique_ptr<engine::TimestampQueries> timestamps;  // one query pair per tile, made at the first frame
 
   Impl(const engine::Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
@@ -97,7 +98,8 @@ struct Renderer::Impl {
     PipelineDesc desc;
     desc.bindings = {{QT_BINDING_COLOR, vk::DescriptorType::eStorageImage},
                      {QT_BINDING_AOV, vk::DescriptorType::eStorageImage},
-                     {QT_BINDING_NORMAL, vk::DescriptorType::eStorageImage}};
+                     {QT_BINDING_NORMAL, vk::DescriptorType::eStorageImage},
+                     {QT_BINDING_TIMED_DEPTH, vk::DescriptorType::eStorageImage}};
     if (field) {
       desc.bindings.push_back({QT_BINDING_FIELD, vk::DescriptorType::eStorageImage});
       desc.bindings.push_back({QT_BINDING_FIELD_PARAMS, vk::DescriptorType::eUniformBuffer});
@@ -119,9 +121,11 @@ struct Renderer::Impl {
     color = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR8G8B8A8Unorm});
     aov = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32G32B32A32Sfloat});
     normal = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32G32B32A32Sfloat});
+    timed_depth = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR32Sfloat});
     pipeline->set_storage_image(QT_BINDING_COLOR, *color);
     pipeline->set_storage_image(QT_BINDING_AOV, *aov);
     pipeline->set_storage_image(QT_BINDING_NORMAL, *normal);
+    pipeline->set_storage_image(QT_BINDING_TIMED_DEPTH, *timed_depth);
     if (field) {
       pipeline->set_storage_image(QT_BINDING_FIELD, field->image());
       pipeline->set_uniform_buffer(QT_BINDING_FIELD_PARAMS, field->params());
@@ -241,8 +245,8 @@ struct Renderer::Impl {
 
   // Two warm-up frames, each the first of its pipeline variant (lavapipe JITs it there): one of the
   // trace-only variant, then one that writes every output. The timed frames then trace only, so the
-  // times compare methods and not shading. The AOV image they write is the warm-up's (the trace is
-  // the same code; tested).
+  // times compare methods and not shading, and write the depth alone; the AOV image stays the
+  // warm-up's, and the timed frames' depth is its depth (the trace is the same code; tested).
   void warm_up() {
     timing.frame_ms.clear();
     timing.trace_first_dispatch_ms = frame(stamps(), false);
@@ -300,5 +304,6 @@ void Renderer::show(engine::Window& window, const scene::Camera& camera) {
 
 std::vector<std::uint8_t> Renderer::download_color() const { return as_rgba8(impl_->color->download()); }
 std::vector<float> Renderer::download_aov() const { return impl_->aov->download_as<float>(); }
+std::vector<float> Renderer::download_timed_depth() const { return impl_->timed_depth->download_as<float>(); }
 
 }  // namespace qtrace::render

@@ -61,7 +61,8 @@ class Renderer {
   const RenderSettings& settings() const;
 
   // A trace-only warm-up frame, one warm-up frame that writes every output, then `repeat` timed frames
-  // that trace only (with a pipeline variant that holds no code for the outputs).
+  // that trace only (with a pipeline variant that holds no code for the outputs and writes the depth
+  // alone).
   RenderResult render();
 
   // The steps of render(), for a caller that interleaves the timed frames of several renderers, so
@@ -77,8 +78,10 @@ class Renderer {
   void show(engine::Window& window, const scene::Camera& camera);
   // The shaded colour image of the last frame (RGBA8, row 0 at the top).
   std::vector<std::uint8_t> download_color() const;
-  // The AOV image as the last frame left it (rgba32f, row-major).
+  // The AOV image as the last frame with outputs left it (rgba32f, row-major; the warm-up's).
   std::vector<float> download_aov() const;
+  // The depth image of the timed frames (r32f, row-major): the last timed frame's depth per pixel.
+  std::vector<float> download_timed_depth() const;
 
  private:
   struct Impl;

@@ -6,6 +6,7 @@
 // timestamp in a file header would break that, as OpenImageIO's EXR capture date once did. And the
 // timed frames, which use a pipeline variant without the outputs' code, trace exactly what the frame
 // with outputs traced.
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -96,10 +97,11 @@ TEST(Determinism, PrunedAndUnprunedRendersAreTheSameAcrossRunsAndTileSizes) {
   expect_identical_outputs(dir + "/lattice.json", {"--prune", "off"}, "determinism-prune-off");
 }
 
-// The warm-up leaves the AOV image of the variant with outputs (normals, shading, leaves count); a
-// timed frame overwrites it with the trace-only variant's. Both must be the same, bit for bit, for
-// every method, pruned and inlined: else the timed frames would time another trace than the one the
-// outputs and the accuracy figures come from.
+// The warm-up writes the AOV image with the variant that has outputs (normals, shading, leaves
+// count); a timed frame runs the trace-only variant, which writes the depth alone into an image of
+// its own. Its depth must be the AOV's, bit for bit, for every method, pruned and inlined: else the
+// timed frames would time another trace than the one the outputs and the accuracy figures come
+// from. The AOV image itself is left as the warm-up wrote it.
 class TimedFrames : public test::GpuTest {};
 
 TEST_F(TimedFrames, TraceExactlyWhatTheFrameWithOutputsTraced) {
@@ -126,12 +128,17 @@ TEST_F(TimedFrames, TraceExactlyWhatTheFrameWithOutputsTraced) {
       renderer.warm_up();
       const std::vector<float> with_outputs = renderer.download_aov();
       renderer.timed_frame();
-      const std::vector<float> trace_only = renderer.download_aov();
-      ASSERT_EQ(with_outputs.size(), trace_only.size());
-      int differ = 0;
-      for (std::size_t i = 0; i < with_outputs.size(); ++i)
-        differ += std::memcmp(&with_outputs[i], &trace_only[i], sizeof(float)) != 0;
-      EXPECT_EQ(differ, 0) << info.name << (prune ? ", pruned" : ", inlined") << ": AOV values that differ";
+      const std::vector<float> timed_depth = renderer.download_timed_depth();
+      ASSERT_EQ(with_outputs.size(), 4 * timed_depth.size());
+      int differ = 0, misses = 0;
+      for (std::size_t i = 0; i < timed_depth.size(); ++i) {
+        differ += std::memcmp(&with_outputs[4 * i], &timed_depth[i], sizeof(float)) != 0;
+        misses += std::isinf(timed_depth[i]);
+      }
+      EXPECT_EQ(differ, 0) << info.name << (prune ? ", pruned" : ", inlined") << ": depths that differ";
+      EXPECT_GT(misses, 0) << info.name;  // the scene does not fill the image: both kinds of pixel occur
+      EXPECT_LT(misses, int(timed_depth.size())) << info.name;
+      EXPECT_EQ(renderer.download_aov(), with_outputs) << info.name << ": the timed frame wrote the AOV image";
       const bool pruned = prune && !render::is_ground_truth(info.method);  // the reference never is
       EXPECT_EQ(renderer.result().eval, pruned ? render::SceneEval::pruned : render::SceneEval::inline_glsl) << info.name;
       ++compared;
