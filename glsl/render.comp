@@ -49,8 +49,9 @@ layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D lea
 #define QT_INF uintBitsToFloat(0x7f800000u)  // +inf
 
 // False in the pipeline of the timed frames: the AOV, the normals, the shading and the leaves count
-// are then not part of its code (it writes the depth alone). Lavapipe runs the code of a branch that no lane takes (masked), so a branch on
-// the push constant's flags alone left 7 SDF evaluations per pixel in every timed frame.
+// are then not part of its code (it writes the depth alone). Lavapipe runs the code of a branch that
+// no lane takes (masked), so a branch on the push constant's flags alone left 7 SDF evaluations per
+// pixel in every timed frame.
 layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
 // False in the pipeline that writes the pixels whose rays cannot meet the scene's box (the renderer
 // finds them on the CPU): it holds no tracer. Lavapipe runs every loop's body at least once, even
