@@ -162,8 +162,8 @@ int run_bench(const BenchOptions& o) {
         // The variant's rows (--glsl-variant) share the ground truth and the quadric field (built
         // with the built-in shaders) and are timed together with the others, frame by frame.
         for (bool prune : prune_modes) {
+          s.prune = prune;
           for (bool variant : variants) {
-            s.prune = prune;
             s.glsl_dir = variant ? o.glsl_variant : std::string();
             for (auto m : methods) {
               s.method = m;
@@ -177,8 +177,9 @@ int run_bench(const BenchOptions& o) {
               if (render::uses_field(m) && !field) field = render::make_field(*ctx, *shader, s, field_progress(progress, where));
               auto renderer = std::make_unique<render::Renderer>(*ctx, *shader, s, render::uses_field(m) ? field : nullptr);
               renderer->warm_up();
-              group.push_back({Row{si, prune, from_camera, m, limit, {}, {}, {}}, std::move(renderer)});
-              group.back().row.variant = variant;
+              Row row{si, prune, from_camera, m, limit, {}, {}, {}};
+              row.variant = variant;
+              group.push_back({std::move(row), std::move(renderer)});
             }
           }
         }
