@@ -94,6 +94,15 @@ std::vector<std::byte> Image::download() const {
   return out;
 }
 
+void Image::record_fill(vk::CommandBuffer cb, const std::array<float, 4>& value) const {
+  vk::MemoryBarrier before(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
+                           vk::AccessFlagBits::eTransferWrite);
+  cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, {},
+                     {});
+  cb.clearColorImage(*image_, vk::ImageLayout::eGeneral, vk::ClearColorValue(value), kColorRange);
+  transfer_to_compute_barrier(cb);
+}
+
 void compute_barrier(vk::CommandBuffer cb) {
   vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
                             vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);

@@ -1,6 +1,7 @@
 #pragma once
 // 2D and 3D storage images. An Image lives in VK_IMAGE_LAYOUT_GENERAL between operations, so compute
 // passes can read and write it; upload/download move it through the transfer layouts and back.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -36,6 +37,10 @@ class Image {
   // Tightly packed texels, row by row, slice by slice.
   void upload(std::span<const std::byte> texels);
   std::vector<std::byte> download() const;
+
+  // Records a fill of every texel with `value` (vkCmdClearColorImage in the GENERAL layout), after
+  // the compute passes recorded before it and before those recorded after it.
+  void record_fill(vk::CommandBuffer cb, const std::array<float, 4>& value) const;
 
   template <class T>
   std::vector<T> download_as() const {

@@ -53,8 +53,9 @@ layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D lea
 // no lane takes (masked), so a branch on the push constant's flags alone left 7 SDF evaluations per
 // pixel in every timed frame.
 layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
-// False in the pipeline that writes the pixels whose rays cannot meet the scene's box (the renderer
-// finds them on the CPU): it holds no tracer. Lavapipe runs every loop's body at least once, even
+// False in the pipeline that writes the outputs of the pixels whose rays cannot meet the scene's box
+// (the renderer finds them on the CPU; the timed frames fill their depth image with misses instead
+// and launch no invocation for those pixels): it holds no tracer. Lavapipe runs every loop's body at least once, even
 // with no lane in it, so in the tracing pipeline each SIMD group of such pixels would still pay one
 // trip of the tracer's loop, an SDF evaluation (docs/tracers.md, "Pixels whose rays miss the box").
 layout(constant_id = QT_SPEC_TRACE) const bool qt_spec_trace = true;
@@ -171,8 +172,8 @@ void main() {
     float depth = on_surface ? result.t : QT_INF;
     // The timed frames' store: the depth alone, one 32-bit word per pixel, as a depth buffer holds.
     // Lavapipe stores an image's texel lane by lane and word by word, so the AOV's four words cost
-    // four times as much: at 640 x 480 about a millisecond of every frame, tracer or not, which is a
-    // sixth of a pruned frame of paper model 8 (docs/tracers.md, "The timed frames' store"). The
+    // four times as much: at 640 x 480 about a millisecond of every frame, which is a sixth of a
+    // pruned frame of paper model 8 (docs/tracers.md, "The timed frames' store"). The
     // counts and the status of the timed frames' trace are those of the warm-up's AOV (the same code;
     // tested).
     if (!qt_spec_outputs) {

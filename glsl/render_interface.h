@@ -34,7 +34,7 @@
 #define QT_RENDER_GROUP_Y 32
 // The pixel block of QT_RENDER_BLOCK_X x QT_RENDER_BLOCK_Y invocations that are consecutive in the
 // work group (render.comp): 4 x 2, the 8 lanes of one SIMD group on lavapipe (docs/tracers.md,
-// "What a frame costs on lavapipe"). The work group holds 2 x 4 such blocks.
+// "What a frame costs on lavapipe"). The work group holds 8 x 16 such blocks.
 #define QT_RENDER_BLOCK_X 4
 #define QT_RENDER_BLOCK_Y 2
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -50,9 +51,11 @@ engine::CompileRequest render_pass_source(const SceneShader& scene, Method metho
   return request;
 }
 
-// The pipeline variants of the render pass (QT_SPEC_OUTPUTS, QT_SPEC_TRACE): the tracing ones, and
-// for the pixels whose rays cannot meet the box, the same without a tracer (kMiss added).
-constexpr std::size_t kWithOutputs = 0, kTraceOnly = 1, kMiss = 2;
+// The pipeline variants of the render pass (QT_SPEC_OUTPUTS, QT_SPEC_TRACE): the one that writes
+// every output, the timed frames' trace-only one, and for the pixels whose rays cannot meet the box,
+// the first without a tracer. The timed frames need no such variant: their depth image is filled
+// with misses before they trace (record_tiles).
+constexpr std::size_t kWithOutputs = 0, kTraceOnly = 1, kMissWithOutputs = 2;
 
 struct Renderer::Impl {
   const engine::Context& ctx;
@@ -66,7 +69,7 @@ struct Renderer::Impl {
   std::unique_ptr<engine::ComputePipeline> pipeline;
   std::unique_ptr<engine::Image> color, aov, normal, leaves;
   std::unique_ptr<engine::Image> timed_depth;  // what the timed frames write: the depth alone (r32f)
-  std::unique_ptr<engine::TimestampQueries> timestamps;  // one query pair per tile, made at the first frame
+  std::unique_ptr<engine::TimestampQueries> timestamps;  // a query pair for the fill, then one per tile; made at the first frame
 
   Impl(const engine::Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
       : ctx(c), settings(rs), scene(s) {
@@ -109,13 +112,10 @@ struct Renderer::Impl {
     desc.push_constant_size = sizeof(gpu::RenderParams);
     desc.spec_constants = {spec_float(QT_SPEC_RELAX_OMEGA, settings.relax_omega),
                            spec_float(QT_SPEC_ENHANCED_OMEGA, settings.enhanced_omega)};
-    // Variant 0 writes every output; variant 1 (kTraceOnly) is the timed frames' trace-only pass;
-    // variants 2 and 3 are both without the tracer.
+    // Variant 0 (kWithOutputs) writes every output; variant 1 (kTraceOnly) is the timed frames'
+    // trace-only pass; variant 2 (kMissWithOutputs) is variant 0 without the tracer.
     pipeline = std::make_unique<ComputePipeline>(
-        ctx, spirv, desc,
-        PipelineVariants{{spec_uint(QT_SPEC_OUTPUTS, 0)},
-                         {spec_uint(QT_SPEC_TRACE, 0)},
-                         {spec_uint(QT_SPEC_OUTPUTS, 0), spec_uint(QT_SPEC_TRACE, 0)}});
+        ctx, spirv, desc, PipelineVariants{{spec_uint(QT_SPEC_OUTPUTS, 0)}, {spec_uint(QT_SPEC_TRACE, 0)}});
     timing.pipeline_ms = pipeline->creation_ms();
 
     color = std::make_unique<Image>(ctx, ImageDesc{settings.width, settings.height, 1, vk::Format::eR8G8B8A8Unorm});
@@ -200,13 +200,19 @@ struct Renderer::Impl {
   }
 
   // Every tile, each bracketed by timestamps. In a tile, the traced pixels (traced_pixels) run the
-  // pipeline variant `variant`, and the rest of the tile its variant without a tracer, which writes
-  // them as misses (docs/tracers.md, "Pixels whose rays miss the box"). Each dispatch writes exactly
-  // its rectangle (RenderParams.control.w).
+  // pipeline variant `variant`; the rest of the tile holds misses (docs/tracers.md, "Pixels whose
+  // rays miss the box"). With outputs, the variant without a tracer writes them, every output as the
+  // tracing pass would; a timed frame's one output, the depth, is first filled with the miss's +inf,
+  // the way a depth buffer is cleared, in a bracket of its own (the first). Each dispatch writes
+  // exactly its rectangle (RenderParams.control.w).
   void record_tiles(vk::CommandBuffer cb, gpu::RenderParams p, const engine::TimestampQueries* stamps,
                     std::size_t variant) const {
     const int T = int(settings.tile), W = int(settings.width), H = int(settings.height);
     const PixelRect traced = traced_pixels(p);
+    std::uint32_t q = 0;
+    if (stamps) stamps->stamp(cb, q++);
+    if (variant == kTraceOnly) timed_depth->record_fill(cb, {std::numeric_limits<float>::infinity(), 0.0f, 0.0f, 0.0f});
+    if (stamps) stamps->stamp(cb, q++);
     auto dispatch = [&](const PixelRect& r, std::size_t v) {
       if (r.empty()) return;
       p.image.z = std::uint32_t(r.x0);
@@ -216,7 +222,6 @@ struct Renderer::Impl {
       pipeline->dispatch(cb, (w + QT_RENDER_GROUP_X - 1) / QT_RENDER_GROUP_X, (h + QT_RENDER_GROUP_Y - 1) / QT_RENDER_GROUP_Y,
                          1, std::as_bytes(std::span(&p, 1)), v);
     };
-    std::uint32_t q = 0;
     for (int y0 = 0; y0 < H; y0 += T)
       for (int x0 = 0; x0 < W; x0 += T) {
         const PixelRect tile{x0, y0, std::min(W, x0 + T), std::min(H, y0 + T)};
@@ -225,11 +230,13 @@ struct Renderer::Impl {
         if (t.empty()) t = {tile.x0, tile.y0, tile.x0, tile.y0};
         if (stamps) stamps->stamp(cb, q++);
         dispatch(t, variant);
-        // The rest of the tile: the rows above and below t, then the columns beside it.
-        dispatch({tile.x0, tile.y0, tile.x1, t.y0}, variant + kMiss);
-        dispatch({tile.x0, t.y1, tile.x1, tile.y1}, variant + kMiss);
-        dispatch({tile.x0, t.y0, t.x0, t.y1}, variant + kMiss);
-        dispatch({t.x1, t.y0, tile.x1, t.y1}, variant + kMiss);
+        if (variant == kWithOutputs) {
+          // The rest of the tile: the rows above and below t, then the columns beside it.
+          dispatch({tile.x0, tile.y0, tile.x1, t.y0}, kMissWithOutputs);
+          dispatch({tile.x0, t.y1, tile.x1, tile.y1}, kMissWithOutputs);
+          dispatch({tile.x0, t.y0, t.x0, t.y1}, kMissWithOutputs);
+          dispatch({t.x1, t.y0, tile.x1, t.y1}, kMissWithOutputs);
+        }
         if (stamps) stamps->stamp(cb, q++);
       }
   }
@@ -238,7 +245,7 @@ struct Renderer::Impl {
     if (!timestamps) {
       const std::uint32_t T = settings.tile;
       const std::uint32_t tiles_x = (settings.width + T - 1) / T, tiles_y = (settings.height + T - 1) / T;
-      timestamps = std::make_unique<engine::TimestampQueries>(ctx, 2 * tiles_x * tiles_y);
+      timestamps = std::make_unique<engine::TimestampQueries>(ctx, 2 * tiles_x * tiles_y + 2);
     }
     return *timestamps;
   }

@@ -59,7 +59,7 @@ struct RenderSettings {
   bool prune = true;                  // --prune: evaluate each cell's pruned scene (not the ground truth)
   PruneMode prune_mode = PruneMode::tape;  // --prune-mode: how (docs/pruning.md)
   // Trace every pixel, also those whose rays cannot meet the scene's box (which are otherwise written
-  // as misses by a pipeline without a tracer); for the tests that compare both.
+  // as misses without being traced); for the tests that compare both.
   bool trace_all_pixels = false;
   FieldSettings field;                // the quadric methods' field
   // Extra #defines for the render pass, for tests and experiments only (e.g. QT_TEST_TOLERANCE_SCALE,
