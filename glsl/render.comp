@@ -55,9 +55,10 @@ layout(set = 0, binding = QT_BINDING_LEAVES, r32f) uniform writeonly image2D lea
 layout(constant_id = QT_SPEC_OUTPUTS) const bool qt_spec_outputs = true;
 // False in the pipeline that writes the outputs of the pixels whose rays cannot meet the scene's box
 // (the renderer finds them on the CPU; the timed frames fill their depth image with misses instead
-// and launch no invocation for those pixels): it holds no tracer. Lavapipe runs every loop's body at least once, even
-// with no lane in it, so in the tracing pipeline each SIMD group of such pixels would still pay one
-// trip of the tracer's loop, an SDF evaluation (docs/tracers.md, "Pixels whose rays miss the box").
+// and launch no invocation for those pixels): it holds no tracer. Lavapipe runs every loop's body at
+// least once, even with no lane in it, so in the tracing pipeline each SIMD group of such pixels
+// would still pay one trip of the tracer's loop, an SDF evaluation (docs/tracers.md, "Pixels whose
+// rays miss the box").
 layout(constant_id = QT_SPEC_TRACE) const bool qt_spec_trace = true;
 
 // Normals: central differences with h = max(QT_NORMAL_H_CONE * t * pixel_radius,

@@ -69,7 +69,9 @@ struct Renderer::Impl {
   std::unique_ptr<engine::ComputePipeline> pipeline;
   std::unique_ptr<engine::Image> color, aov, normal, leaves;
   std::unique_ptr<engine::Image> timed_depth;  // what the timed frames write: the depth alone (r32f)
-  std::unique_ptr<engine::TimestampQueries> timestamps;  // a query pair for the fill, then one per tile; made at the first frame
+  // Timestamps: a query pair for the timed frames' fill (empty in other frames), then one per tile;
+  // made at the first frame.
+  std::unique_ptr<engine::TimestampQueries> timestamps;
 
   Impl(const engine::Context& c, const SceneShader& s, const RenderSettings& rs, std::shared_ptr<const QuadricField> f)
       : ctx(c), settings(rs), scene(s) {
