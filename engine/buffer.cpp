@@ -6,6 +6,7 @@
 #include <string>
 
 #include "context.hpp"
+#include "image.hpp"
 
 namespace qtrace::engine {
 
@@ -43,8 +44,7 @@ std::vector<std::byte> Buffer::download() const {
   }
   Buffer staging(*ctx_, size_, {}, MemoryKind::host_visible);
   ctx_->submit_and_wait([&](vk::CommandBuffer cb) {
-    vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferRead);
-    cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, barrier, {}, {});
+    compute_to_transfer_barrier(cb);
     cb.copyBuffer(*buffer_, staging.handle(), vk::BufferCopy(0, 0, size_));
   });
   std::memcpy(out.data(), staging.mapped(), size_);

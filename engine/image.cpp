@@ -95,10 +95,7 @@ std::vector<std::byte> Image::download() const {
 }
 
 void Image::record_fill(vk::CommandBuffer cb, const std::array<float, 4>& value) const {
-  vk::MemoryBarrier before(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
-                           vk::AccessFlagBits::eTransferWrite);
-  cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, before, {},
-                     {});
+  compute_to_transfer_barrier(cb);
   cb.clearColorImage(*image_, vk::ImageLayout::eGeneral, vk::ClearColorValue(value), kColorRange);
   transfer_to_compute_barrier(cb);
 }
@@ -108,6 +105,13 @@ void compute_barrier(vk::CommandBuffer cb) {
                             vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
   cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eComputeShader, {}, barrier,
                      {}, {});
+}
+
+void compute_to_transfer_barrier(vk::CommandBuffer cb) {
+  vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eShaderRead,
+                            vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eTransferWrite);
+  cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, barrier, {},
+                     {});
 }
 
 void transfer_to_compute_barrier(vk::CommandBuffer cb) {

@@ -57,6 +57,8 @@ class Image {
 
 // A full memory barrier between two compute dispatches (writes before -> reads and writes after).
 void compute_barrier(vk::CommandBuffer cb);
+// Compute reads and writes before -> transfer reads and writes (copies, fills) after.
+void compute_to_transfer_barrier(vk::CommandBuffer cb);
 // Transfer writes (vkCmdUpdateBuffer, copies) before -> compute reads and writes after.
 void transfer_to_compute_barrier(vk::CommandBuffer cb);
 // Compute writes before -> indirect dispatch arguments and compute reads and writes after.
